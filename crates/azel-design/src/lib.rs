@@ -1,0 +1,1 @@
+//! Controller design and linear analysis (work in progress).

@@ -1,0 +1,1 @@
+//! Physical model of the platform (work in progress).

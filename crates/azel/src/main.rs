@@ -1,0 +1,2 @@
+//! The `azel` command-line tool (work in progress).
+fn main() {}
