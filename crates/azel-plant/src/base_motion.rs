@@ -1,0 +1,304 @@
+//! Base motion: the vehicle's attitude and angular velocity, and their projection on
+//! the gimbal axes.
+//!
+//! The base is described by its attitude angles (roll `phi_c`, pitch `theta_c`, yaw
+//! `psi_c`), each a constant rate or a sum of sinusoids `A sin(w t + p)`; rates are
+//! the exact derivatives. Eq. (15) is the built-in profile
+//! `psi_c = phi_c = theta_c = 0.083 sin(0.08 t - pi/2)` (its rate amplitude is
+//! `0.083 * 0.08 = 0.00664` rad/s, printed rounded as 0.007 in the paper).
+//!
+//! Body rates `(p, q, r)` from the angle rates: the paper adds the base's angular
+//! velocities to what the gyros measure (Fig. 2) and takes them as the angle rates
+//! ([`Kinematics::AngleRates`], the default). [`Kinematics::EulerZyx`] uses the exact
+//! yaw-pitch-roll relation instead.
+//!
+//! Projection (NOTES.md): the azimuth axis is the base's z axis and the elevation
+//! axis is the base's y axis turned by `psi`:
+//! `w_az = psi_dot + r`, `w_el = theta_dot + q cos(psi) - p sin(psi)`.
+//! The base motion enters what the gyros measure, not the rigid-body dynamics.
+
+use serde::{Deserialize, Serialize};
+
+use crate::ParamError;
+use crate::params::finite;
+
+/// One sinusoid of an attitude angle: `amplitude sin(frequency t + phase)`, rad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sinusoid {
+    /// Angle amplitude, rad.
+    pub amplitude_rad: f64,
+    /// Angular frequency, rad/s.
+    pub frequency_rad_s: f64,
+    /// Phase, rad.
+    #[serde(default)]
+    pub phase_rad: f64,
+}
+
+impl Sinusoid {
+    /// Angle and rate at time `t`.
+    #[inline]
+    fn eval(&self, t: f64) -> (f64, f64) {
+        let (s, c) = (self.frequency_rad_s * t + self.phase_rad).sin_cos();
+        (
+            self.amplitude_rad * s,
+            self.amplitude_rad * self.frequency_rad_s * c,
+        )
+    }
+
+    /// The eq. (15) sinusoid `0.083 sin(0.08 t - pi/2)`.
+    pub fn paper_eq15() -> Self {
+        Sinusoid {
+            amplitude_rad: 0.083,
+            frequency_rad_s: 0.08,
+            phase_rad: -core::f64::consts::FRAC_PI_2,
+        }
+    }
+}
+
+/// How body rates follow from the attitude angles and their rates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kinematics {
+    /// Body rates equal the angle rates (the paper's reading; exact for small angles).
+    #[default]
+    AngleRates,
+    /// Exact yaw-pitch-roll (z-y-x) Euler kinematics.
+    EulerZyx,
+}
+
+/// The motion of the base.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum BaseMotion {
+    /// A base at rest.
+    #[default]
+    None,
+    /// Constant attitude rates, rad/s.
+    ConstantRate {
+        /// Roll rate `phi_c_dot`, rad/s.
+        roll_rad_s: f64,
+        /// Pitch rate `theta_c_dot`, rad/s.
+        pitch_rad_s: f64,
+        /// Yaw rate `psi_c_dot`, rad/s.
+        yaw_rad_s: f64,
+        /// How body rates follow from the angle rates.
+        #[serde(default)]
+        kinematics: Kinematics,
+    },
+    /// Each attitude angle a sum of sinusoids.
+    Sinusoids {
+        /// Roll `phi_c` terms.
+        #[serde(default)]
+        roll: Vec<Sinusoid>,
+        /// Pitch `theta_c` terms.
+        #[serde(default)]
+        pitch: Vec<Sinusoid>,
+        /// Yaw `psi_c` terms.
+        #[serde(default)]
+        yaw: Vec<Sinusoid>,
+        /// How body rates follow from the angle rates.
+        #[serde(default)]
+        kinematics: Kinematics,
+    },
+    /// Eq. (15): the same sinusoid `0.083 sin(0.08 t - pi/2)` on roll, pitch and yaw.
+    PaperEq15,
+}
+
+/// The base's attitude and body rates at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BaseState {
+    /// Attitude angles `[roll, pitch, yaw]`, rad.
+    pub angles_rad: [f64; 3],
+    /// Body rates `[p, q, r]` (roll, pitch, yaw axes), rad/s.
+    pub body_rates_rad_s: [f64; 3],
+}
+
+impl BaseState {
+    /// The base's angular velocity seen by each gimbal axis at azimuth `psi`:
+    /// `[r, q cos(psi) - p sin(psi)]`, rad/s (NOTES.md).
+    #[inline]
+    pub fn projected_rates_rad_s(&self, psi_rad: f64) -> [f64; 2] {
+        let [p, q, r] = self.body_rates_rad_s;
+        let (s, c) = psi_rad.sin_cos();
+        [r, q * c - p * s]
+    }
+}
+
+impl BaseMotion {
+    /// The base's state at time `t`.
+    pub fn at(&self, t_s: f64) -> BaseState {
+        match self {
+            BaseMotion::None => BaseState::default(),
+            BaseMotion::ConstantRate {
+                roll_rad_s,
+                pitch_rad_s,
+                yaw_rad_s,
+                kinematics,
+            } => {
+                let rates = [*roll_rad_s, *pitch_rad_s, *yaw_rad_s];
+                let angles = rates.map(|r| r * t_s);
+                body_state(angles, rates, *kinematics)
+            }
+            BaseMotion::Sinusoids {
+                roll,
+                pitch,
+                yaw,
+                kinematics,
+            } => {
+                let sum = |terms: &[Sinusoid]| {
+                    terms.iter().fold((0.0, 0.0), |(a, r), s| {
+                        let (sa, sr) = s.eval(t_s);
+                        (a + sa, r + sr)
+                    })
+                };
+                let (ra, rr) = sum(roll);
+                let (pa, pr) = sum(pitch);
+                let (ya, yr) = sum(yaw);
+                body_state([ra, pa, ya], [rr, pr, yr], *kinematics)
+            }
+            BaseMotion::PaperEq15 => {
+                let (a, r) = Sinusoid::paper_eq15().eval(t_s);
+                body_state([a; 3], [r; 3], Kinematics::AngleRates)
+            }
+        }
+    }
+
+    /// The same motion written out as sinusoids (eq. 15 expanded), for reports and files.
+    pub fn expanded(&self) -> BaseMotion {
+        match self {
+            BaseMotion::PaperEq15 => BaseMotion::Sinusoids {
+                roll: vec![Sinusoid::paper_eq15()],
+                pitch: vec![Sinusoid::paper_eq15()],
+                yaw: vec![Sinusoid::paper_eq15()],
+                kinematics: Kinematics::AngleRates,
+            },
+            other => other.clone(),
+        }
+    }
+
+    /// Checks the parameters; the error's field is relative to the base-motion table.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match self {
+            BaseMotion::None | BaseMotion::PaperEq15 => Ok(()),
+            BaseMotion::ConstantRate {
+                roll_rad_s,
+                pitch_rad_s,
+                yaw_rad_s,
+                ..
+            } => {
+                finite("roll_rad_s", *roll_rad_s)?;
+                finite("pitch_rad_s", *pitch_rad_s)?;
+                finite("yaw_rad_s", *yaw_rad_s)
+            }
+            BaseMotion::Sinusoids {
+                roll, pitch, yaw, ..
+            } => {
+                for (name, terms) in [("roll", roll), ("pitch", pitch), ("yaw", yaw)] {
+                    for (i, s) in terms.iter().enumerate() {
+                        finite(&format!("{name}[{i}].amplitude_rad"), s.amplitude_rad)?;
+                        finite(&format!("{name}[{i}].frequency_rad_s"), s.frequency_rad_s)?;
+                        finite(&format!("{name}[{i}].phase_rad"), s.phase_rad)?;
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Body rates from attitude angles `[phi, theta, psi]` and their rates.
+fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinematics) -> BaseState {
+    let body = match kinematics {
+        Kinematics::AngleRates => rates,
+        Kinematics::EulerZyx => {
+            let [phi, theta, _] = angles;
+            let [dphi, dtheta, dpsi] = rates;
+            let (sp, cp) = phi.sin_cos();
+            let (st, ct) = theta.sin_cos();
+            [
+                dphi - dpsi * st,
+                dtheta * cp + dpsi * sp * ct,
+                -dtheta * sp + dpsi * cp * ct,
+            ]
+        }
+    };
+    BaseState {
+        angles_rad: angles,
+        body_rates_rad_s: body,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eq15_has_the_paper_amplitudes() {
+        let m = BaseMotion::PaperEq15;
+        // At t = 0: angle = 0.083 sin(-pi/2) = -0.083, rate = 0.00664 cos(-pi/2) = 0.
+        let s = m.at(0.0);
+        assert!((s.angles_rad[2] + 0.083).abs() < 1e-15);
+        assert!(s.body_rates_rad_s[2].abs() < 1e-15);
+        // A quarter period later the rate peaks at 0.083*0.08.
+        let t = core::f64::consts::FRAC_PI_2 / 0.08;
+        assert!((m.at(t).body_rates_rad_s[0] - 0.00664).abs() < 1e-12);
+        assert_eq!(m.expanded().at(t), m.at(t));
+    }
+
+    /// The rates are the exact derivatives of the angles (central differences).
+    #[test]
+    fn rates_are_derivatives_of_angles() {
+        let m = BaseMotion::Sinusoids {
+            roll: vec![Sinusoid {
+                amplitude_rad: 0.1,
+                frequency_rad_s: 0.7,
+                phase_rad: 0.3,
+            }],
+            pitch: vec![],
+            yaw: vec![
+                Sinusoid {
+                    amplitude_rad: 0.05,
+                    frequency_rad_s: 2.0,
+                    phase_rad: 0.0,
+                },
+                Sinusoid {
+                    amplitude_rad: 0.01,
+                    frequency_rad_s: 5.0,
+                    phase_rad: 1.0,
+                },
+            ],
+            kinematics: Kinematics::AngleRates,
+        };
+        let (t, h) = (1.3, 1e-6);
+        let d = |i: usize| (m.at(t + h).angles_rad[i] - m.at(t - h).angles_rad[i]) / (2.0 * h);
+        for i in 0..3 {
+            assert!((m.at(t).body_rates_rad_s[i] - d(i)).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn projection_on_the_gimbal_axes() {
+        let s = BaseState {
+            angles_rad: [0.0; 3],
+            body_rates_rad_s: [0.1, 0.2, 0.3],
+        };
+        assert_eq!(s.projected_rates_rad_s(0.0), [0.3, 0.2]);
+        let w = s.projected_rates_rad_s(core::f64::consts::FRAC_PI_2);
+        assert!((w[1] + 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn zyx_reduces_to_angle_rates_at_zero_attitude() {
+        let m = BaseMotion::ConstantRate {
+            roll_rad_s: 0.1,
+            pitch_rad_s: 0.2,
+            yaw_rad_s: 0.3,
+            kinematics: Kinematics::EulerZyx,
+        };
+        let s = m.at(0.0);
+        for i in 0..3 {
+            assert!((s.body_rates_rad_s[i] - [0.1, 0.2, 0.3][i]).abs() < 1e-15);
+        }
+    }
+}
