@@ -1,1 +1,3 @@
-//! Closed-loop simulation (work in progress).
+//! Closed-loop simulation of an azimuth/elevation platform (work in progress).
+
+pub mod scenario;
