@@ -1,3 +1,10 @@
 //! Closed-loop simulation of an azimuth/elevation platform (work in progress).
 
+pub mod error;
 pub mod scenario;
+pub mod summary;
+pub mod trace;
+
+pub use error::SimError;
+pub use summary::{Numerics, SpecVerdict, Summary};
+pub use trace::Trace;

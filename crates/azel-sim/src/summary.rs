@@ -1,0 +1,60 @@
+//! `summary.json`: what ran, metrics per axis, spec verdicts (DESIGN.md contract).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+/// The summary of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Version of azel that ran it.
+    pub azel_version: String,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Controller (command hold) rate, Hz.
+    pub control_rate_hz: f64,
+    /// Plant integration step, s.
+    pub step_s: f64,
+    /// The friction law of the plant.
+    pub friction_model: String,
+    /// Metrics per axis (`"azimuth"`, `"elevation"`): name to value, units in the names.
+    pub metrics: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Spec verdicts.
+    pub specs: Vec<SpecVerdict>,
+    /// Whether every spec passed (true when there is none).
+    pub pass: bool,
+    /// Integrator statistics.
+    pub numerics: Numerics,
+    /// Wall time of the simulation, s.
+    pub wall_time_s: f64,
+}
+
+/// One spec verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpecVerdict {
+    /// Spec name (`position_precision`, `inertial_pointing`).
+    pub name: String,
+    /// Axis it applies to.
+    pub axis: String,
+    /// Measured value.
+    pub value: f64,
+    /// Limit (the spec passes when `value <= limit`).
+    pub limit: f64,
+    /// Unit of value and limit.
+    pub unit: String,
+    /// Whether it passed.
+    pub pass: bool,
+}
+
+/// What the integrator did.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Numerics {
+    /// Plant steps taken (including the partial steps at events).
+    pub steps: u64,
+    /// Derivative evaluations.
+    pub derivative_evaluations: u64,
+    /// Located events (velocity reversals, stick and breakaway instants).
+    pub events: u64,
+}
