@@ -1,6 +1,9 @@
 //! Closed-loop simulation of an azimuth/elevation platform (work in progress).
 
 pub mod error;
+pub mod integrator;
+pub mod phi;
+pub mod plant_model;
 pub mod run;
 pub mod scenario;
 pub mod summary;

@@ -1,0 +1,156 @@
+//! The plant as the integrator sees it: the state vector, the per-axis friction
+//! mode, and the right-hand side of eq. (2) with friction (3) or (16).
+//!
+//! State vector `y` (SI): `[psi, theta, psi_dot, theta_dot, z_psi, z_theta,
+//! phi_az, phi_el]`, where `z` are the LuGre bristle deflections (unused by the
+//! other friction laws) and `phi` the inertial angles of the axes (the integrals of
+//! their inertial rates: the pointing error of Fig. 11 under a zero rate setpoint).
+
+use azel_plant::dynamics::RigidBody;
+use azel_plant::friction::{lugre, stribeck};
+use azel_plant::{BaseMotion, BaseState, FrictionModel, PlatformParams};
+
+/// Number of state components.
+pub const N: usize = 8;
+/// Index of the first angle (`psi`; `theta` follows).
+pub const Q: usize = 0;
+/// Index of the first rate.
+pub const V: usize = 2;
+/// Index of the first bristle deflection.
+pub const Z: usize = 4;
+/// Index of the first inertial angle.
+pub const PHI: usize = 6;
+
+/// The friction state of one axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AxisMode {
+    /// Static friction holds the axis (static model only): velocity and
+    /// acceleration are exactly zero and friction equals the net torque.
+    Stuck,
+    /// Moving (or, for LuGre, on the branch of `g`) in `direction` (`+1` or `-1`).
+    Sliding {
+        /// `+1` or `-1`.
+        direction: f64,
+    },
+}
+
+impl AxisMode {
+    /// The side of the friction curve in use.
+    #[inline]
+    pub fn direction(self) -> f64 {
+        match self {
+            AxisMode::Stuck => 0.0,
+            AxisMode::Sliding { direction } => direction,
+        }
+    }
+}
+
+/// The plant: parameters and base motion, and the derivative of the state.
+#[derive(Debug, Clone)]
+pub struct PlantModel {
+    /// The platform.
+    pub params: PlatformParams,
+    /// The vehicle's motion.
+    pub base: BaseMotion,
+}
+
+impl PlantModel {
+    /// The torque at each axis for amplifier commands (saturated), N m.
+    #[inline]
+    pub fn drive_torque_nm(&self, command_v: [f64; 2]) -> [f64; 2] {
+        [
+            self.params.azimuth.drive.torque_nm(command_v[0]),
+            self.params.elevation.drive.torque_nm(command_v[1]),
+        ]
+    }
+
+    /// Net torque (drive minus Coriolis/centrifugal) on each axis at state `y`, N m.
+    #[inline]
+    pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [f64; 2] {
+        RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]).net_torque_nm(drive_nm)
+    }
+
+    /// The LuGre relaxation rate `lambda` of each axis at `y` (0 for other laws), 1/s.
+    #[inline]
+    pub fn lugre_rates(&self, y: &[f64; N], modes: &[AxisMode; 2]) -> [f64; 2] {
+        if self.params.friction_model != FrictionModel::Lugre {
+            return [0.0; 2];
+        }
+        let axes = self.params.axes();
+        [0, 1].map(|i| {
+            let d = modes[i].direction();
+            let f = &axes[i].friction;
+            let g = f.side(d).stribeck_nm(d * y[V + i]);
+            (f.lugre.sigma0_nm_per_rad * d * y[V + i] / g).max(0.0)
+        })
+    }
+
+    /// Friction torque on each axis at `y`, N m (for a stuck axis: the net torque it holds).
+    pub fn friction_torque_nm(
+        &self,
+        y: &[f64; N],
+        modes: &[AxisMode; 2],
+        drive_nm: [f64; 2],
+    ) -> [f64; 2] {
+        let net = self.net_torque_nm(y, drive_nm);
+        let axes = self.params.axes();
+        [0, 1].map(|i| {
+            let f = &axes[i].friction;
+            let v = y[V + i];
+            match (self.params.friction_model, modes[i]) {
+                (FrictionModel::None, _) => 0.0,
+                (FrictionModel::Static, AxisMode::Stuck) => net[i],
+                (FrictionModel::Static, AxisMode::Sliding { direction }) => {
+                    stribeck::sliding_torque_nm(f, direction, v)
+                }
+                (FrictionModel::Lugre, m) => lugre::terms(f, m.direction(), v, y[Z + i]).torque_nm,
+            }
+        })
+    }
+
+    /// The right-hand side `dy/dt` at time `t` (the base state at `t` is passed in,
+    /// so the integrator evaluates the base motion once per distinct stage time).
+    #[inline]
+    pub fn derivative(
+        &self,
+        y: &[f64; N],
+        modes: &[AxisMode; 2],
+        drive_nm: [f64; 2],
+        base: &BaseState,
+    ) -> [f64; N] {
+        let rb = RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]);
+        let net = rb.net_torque_nm(drive_nm);
+        let axes = self.params.axes();
+        let mut dy = [0.0; N];
+        for i in 0..2 {
+            let f = &axes[i].friction;
+            let v = y[V + i];
+            let (acc, z_dot) = match (self.params.friction_model, modes[i]) {
+                (FrictionModel::None, _) => (net[i] / rb.inertia_kg_m2[i], 0.0),
+                (FrictionModel::Static, AxisMode::Stuck) => (0.0, 0.0),
+                (FrictionModel::Static, AxisMode::Sliding { direction }) => {
+                    let tf = stribeck::sliding_torque_nm(f, direction, v);
+                    ((net[i] - tf) / rb.inertia_kg_m2[i], 0.0)
+                }
+                (FrictionModel::Lugre, m) => {
+                    let lt = lugre::terms(f, m.direction(), v, y[Z + i]);
+                    ((net[i] - lt.torque_nm) / rb.inertia_kg_m2[i], lt.z_dot)
+                }
+            };
+            dy[Q + i] = v;
+            dy[V + i] = acc;
+            dy[Z + i] = z_dot;
+        }
+        let w = base.projected_rates_rad_s(y[Q]);
+        dy[PHI] = y[V] + w[0];
+        dy[PHI + 1] = y[V + 1] + w[1];
+        dy
+    }
+
+    /// The true inertial rate of each axis at `y` with the base in state `base`, rad/s.
+    #[inline]
+    pub fn inertial_rates_rad_s(&self, y: &[f64; N], base: &BaseState) -> [f64; 2] {
+        let w = base.projected_rates_rad_s(y[Q]);
+        [y[V] + w[0], y[V + 1] + w[1]]
+    }
+}
