@@ -199,7 +199,14 @@ impl Integrator {
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
-        let lam = m.lugre_rates(y0, modes);
+        // The linear part is frozen at the velocity predicted for mid-step, the
+        // best single value over the step (a start-of-step value misses most of the
+        // change of lambda during a breakaway).
+        let f0 = m.derivative(y0, modes, drive, &self.base_now);
+        let mut y_mid = *y0;
+        y_mid[V] += 0.5 * s * f0[V];
+        y_mid[V + 1] += 0.5 * s * f0[V + 1];
+        let lam = m.lugre_rates(&y_mid);
         // Linear coefficient c of each component (non-zero only for the z's).
         let mut c = [0.0; N];
         c[Z] = -lam[0];
@@ -215,7 +222,7 @@ impl Integrator {
         };
         if lam == [0.0; 2] {
             // Classical RK4 (ETDRK4 with a zero linear part).
-            let k1 = nl(y0, &self.base_now);
+            let k1 = f0;
             let ya = add(y0, 0.5 * s, &k1);
             let k2 = nl(&ya, &base_mid);
             let yb = add(y0, 0.5 * s, &k2);
@@ -245,7 +252,9 @@ impl Integrator {
                 s * (4.0 * p3 - p2),
             ];
         }
-        let nu = nl(y0, &self.base_now);
+        let mut nu = f0;
+        nu[Z] -= c[Z] * y0[Z];
+        nu[Z + 1] -= c[Z + 1] * y0[Z + 1];
         let mut a = [0.0; N];
         for j in 0..N {
             a[j] = e2[j] * y0[j] + q[j] * nu[j];
@@ -334,14 +343,15 @@ impl Integrator {
             if hi - lo <= EVENT_TIME_TOL_S {
                 break;
             }
-            let mut m = if g_lo > 0.0 {
-                lo + (hi - lo) * g_lo / (g_lo - g_hi)
+            let secant = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+            // Bisect when the secant is unusable (no positive end yet, or non-finite);
+            // keep the trial strictly inside the bracket.
+            let margin = 1e-3 * (hi - lo);
+            let m = if g_lo > 0.0 && secant.is_finite() {
+                secant.max(lo + margin).min(hi - margin)
             } else {
                 0.5 * (lo + hi)
             };
-            // Keep the trial strictly inside the bracket.
-            let margin = 1e-3 * (hi - lo);
-            m = m.clamp(lo + margin, hi - margin);
             let y_m = self.trial_step(m, drive);
             let g_m = self.event_value(axis, &y_m, drive).map_or(0.0, |(_, g)| g);
             if g_m < 0.0 {

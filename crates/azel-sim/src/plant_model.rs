@@ -27,7 +27,10 @@ pub enum AxisMode {
     /// Static friction holds the axis (static model only): velocity and
     /// acceleration are exactly zero and friction equals the net torque.
     Stuck,
-    /// Moving (or, for LuGre, on the branch of `g`) in `direction` (`+1` or `-1`).
+    /// Moving in `direction` (`+1` or `-1`). The static law uses that side of
+    /// eq. (3); for LuGre (whose law is continuous and follows the sign of `v`) the
+    /// direction only marks the last located reversal, so the kink at `v = 0` falls
+    /// on a step boundary.
     Sliding {
         /// `+1` or `-1`.
         direction: f64,
@@ -72,17 +75,12 @@ impl PlantModel {
 
     /// The LuGre relaxation rate `lambda` of each axis at `y` (0 for other laws), 1/s.
     #[inline]
-    pub fn lugre_rates(&self, y: &[f64; N], modes: &[AxisMode; 2]) -> [f64; 2] {
+    pub fn lugre_rates(&self, y: &[f64; N]) -> [f64; 2] {
         if self.params.friction_model != FrictionModel::Lugre {
             return [0.0; 2];
         }
         let axes = self.params.axes();
-        [0, 1].map(|i| {
-            let d = modes[i].direction();
-            let f = &axes[i].friction;
-            let g = f.side(d).stribeck_nm(d * y[V + i]);
-            (f.lugre.sigma0_nm_per_rad * d * y[V + i] / g).max(0.0)
-        })
+        [0, 1].map(|i| lugre::terms(&axes[i].friction, y[V + i], y[Z + i]).rate_per_s)
     }
 
     /// Friction torque on each axis at `y`, N m (for a stuck axis: the net torque it holds).
@@ -103,7 +101,7 @@ impl PlantModel {
                 (FrictionModel::Static, AxisMode::Sliding { direction }) => {
                     stribeck::sliding_torque_nm(f, direction, v)
                 }
-                (FrictionModel::Lugre, m) => lugre::terms(f, m.direction(), v, y[Z + i]).torque_nm,
+                (FrictionModel::Lugre, _) => lugre::terms(f, v, y[Z + i]).torque_nm,
             }
         })
     }
@@ -132,8 +130,8 @@ impl PlantModel {
                     let tf = stribeck::sliding_torque_nm(f, direction, v);
                     ((net[i] - tf) / rb.inertia_kg_m2[i], 0.0)
                 }
-                (FrictionModel::Lugre, m) => {
-                    let lt = lugre::terms(f, m.direction(), v, y[Z + i]);
+                (FrictionModel::Lugre, _) => {
+                    let lt = lugre::terms(f, v, y[Z + i]);
                     ((net[i] - lt.torque_nm) / rb.inertia_kg_m2[i], lt.z_dot)
                 }
             };

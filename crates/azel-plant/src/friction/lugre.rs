@@ -18,8 +18,7 @@
 
 use crate::params::AxisFriction;
 
-/// The LuGre terms of one axis at one state, for a direction of motion (the side
-/// of `g`, `+1` or `-1`); `|v|` is taken as `direction * v` (smooth across zero on each side).
+/// The LuGre terms of one axis at one state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LuGreTerms {
     /// The bristle rate `dz/dt`, rad/s.
@@ -30,11 +29,12 @@ pub struct LuGreTerms {
     pub rate_per_s: f64,
 }
 
-/// Evaluates eq. (16) at velocity `v` and bristle deflection `z`.
+/// Evaluates eq. (16) at velocity `v` and bristle deflection `z` (the side of `g`
+/// and of the viscous term is that of the sign of `v`).
 #[inline]
-pub fn terms(f: &AxisFriction, direction: f64, v_rad_s: f64, z_rad: f64) -> LuGreTerms {
-    let side = f.side(direction);
-    let speed = direction * v_rad_s;
+pub fn terms(f: &AxisFriction, v_rad_s: f64, z_rad: f64) -> LuGreTerms {
+    let side = f.side(v_rad_s);
+    let speed = v_rad_s.abs();
     let g = side.stribeck_nm(speed);
     let l = &f.lugre;
     let rate = l.sigma0_nm_per_rad * speed / g;

@@ -12,13 +12,14 @@
 use crate::params::AxisFriction;
 
 /// Friction torque, N m, of an axis sliding in `direction` (`+1` or `-1`) at
-/// velocity `v`. The direction selects the side of eq. (3); `|v|` is taken as
-/// `direction * v`, which extends each side smoothly across zero, so an integrator
-/// stage that slightly overshoots the zero crossing sees a smooth law.
+/// velocity `v`. The direction selects the side of eq. (3). Past zero (a trial
+/// step that overshoots the velocity reversal, before the integrator locates it)
+/// the side is continued flat at `F_s` (the exponential would blow up), plus the
+/// viscous term, so the law stays bounded and continuous.
 #[inline]
 pub fn sliding_torque_nm(f: &AxisFriction, direction: f64, v_rad_s: f64) -> f64 {
     let side = f.side(direction);
-    let speed = direction * v_rad_s;
+    let speed = (direction * v_rad_s).max(0.0);
     direction * side.stribeck_nm(speed) + side.viscous_nm_s_per_rad * v_rad_s
 }
 
