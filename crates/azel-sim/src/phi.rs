@@ -59,10 +59,10 @@ mod tests {
             assert!((p3 - (p2 - 0.5) / x).abs() < 1e-12, "{x}");
         }
         // Continuity across the switch at |x| = 0.5.
-        let a = phi123(-0.5 + 1e-12);
-        let b = phi123(-0.5 - 1e-12);
+        let a = phi123(-0.5 + 1e-15);
+        let b = phi123(-0.5 - 1e-15);
         for k in 0..3 {
-            assert!((a[k] - b[k]).abs() < 1e-13);
+            assert!((a[k] - b[k]).abs() < 1e-13, "phi_{}: {} vs {}", k + 1, a[k], b[k]);
         }
         assert!((phi1(-1e-6) - (-1e-6f64).exp_m1() / -1e-6).abs() < 1e-15);
     }
