@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod integrator;
+pub mod metrics;
 pub mod phi;
 pub mod plant_model;
 pub mod run;
@@ -10,7 +11,7 @@ pub mod summary;
 pub mod trace;
 
 pub use error::SimError;
-pub use run::{RunOutput, simulate};
+pub use run::{CommandSource, Measurements, RunOutput, simulate, simulate_with};
 pub use scenario::Scenario;
 pub use summary::{Numerics, SpecVerdict, Summary};
 pub use trace::Trace;

@@ -6,20 +6,26 @@
 //! summed from their Taylor series `phi_k(x) = sum_j x^j / (j + k)!` (18 terms:
 //! truncation below 1e-20); beyond, the closed forms lose at most ~1e-15 relative.
 
+/// `1/(j+3)!` for `j = 0..18`.
+const INV_FACT_FROM_3: [f64; 18] = {
+    let mut t = [0.0; 18];
+    let mut f = 1.0 / 6.0;
+    let mut j = 0;
+    while j < 18 {
+        t[j] = f;
+        f /= (j + 4) as f64;
+        j += 1;
+    }
+    t
+};
+
 /// `phi_1`, `phi_2`, `phi_3` at `x`.
 #[inline]
 pub fn phi123(x: f64) -> [f64; 3] {
     if x.abs() < 0.5 {
         // Horner on the series of phi_3; phi_2 = 1/2 + x phi_3, phi_1 = 1 + x phi_2.
         let mut p3 = 0.0;
-        // 1/(j+3)! for j = 17..0
-        let mut inv_fact = [0.0f64; 18];
-        let mut f = 1.0 / 6.0;
-        for (j, slot) in inv_fact.iter_mut().enumerate() {
-            *slot = f;
-            f /= (j + 4) as f64;
-        }
-        for c in inv_fact.iter().rev() {
+        for c in INV_FACT_FROM_3.iter().rev() {
             p3 = p3 * x + c;
         }
         let p2 = 0.5 + x * p3;
@@ -62,7 +68,13 @@ mod tests {
         let a = phi123(-0.5 + 1e-15);
         let b = phi123(-0.5 - 1e-15);
         for k in 0..3 {
-            assert!((a[k] - b[k]).abs() < 1e-13, "phi_{}: {} vs {}", k + 1, a[k], b[k]);
+            assert!(
+                (a[k] - b[k]).abs() < 1e-13,
+                "phi_{}: {} vs {}",
+                k + 1,
+                a[k],
+                b[k]
+            );
         }
         assert!((phi1(-1e-6) - (-1e-6f64).exp_m1() / -1e-6).abs() < 1e-15);
     }

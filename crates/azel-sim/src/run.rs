@@ -1,6 +1,21 @@
-//! Running a scenario end to end: build the plant, integrate, record, measure.
+//! Running a scenario end to end: build the plant, integrate between samples with
+//! the command held, sample the sensors, record the trace, measure.
+//!
+//! The sample loop is the one a gimbal runs: at each sample instant `t_k = k T`
+//! the sensors are read, the command source (a prescribed profile, or later a
+//! controller) produces the amplifier commands, and the plant is integrated over
+//! `[t_k, t_k + T]` with them held (zero-order hold). Nothing in the loop allocates
+//! or does I/O: the trace is preallocated.
 
-use crate::{Scenario, SimError, Summary, Trace};
+use std::time::Instant;
+
+use azel_plant::FrictionModel;
+
+use crate::integrator::Integrator;
+use crate::metrics;
+use crate::plant_model::{AxisMode, N, PHI, PlantModel, Q, V, Z};
+use crate::scenario::{OpenLoop, Scenario};
+use crate::{SimError, Summary, Trace};
 
 /// What a run produces.
 #[derive(Debug, Clone)]
@@ -11,11 +26,169 @@ pub struct RunOutput {
     pub summary: Summary,
 }
 
-/// Runs a validated scenario.
+/// The sensor readings at one sample instant (SI; index 0 azimuth, 1 elevation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurements {
+    /// Encoder angles, rad.
+    pub encoder_rad: [f64; 2],
+    /// Tachometer rates, rad/s.
+    pub tach_rad_s: [f64; 2],
+    /// Gyro rates, rad/s.
+    pub gyro_rad_s: [f64; 2],
+}
+
+/// Whatever decides the amplifier commands at each sample.
+pub trait CommandSource {
+    /// The commands for the sample at `t`, given the measurements there, V.
+    fn command(&mut self, t_s: f64, measurements: &Measurements) -> [f64; 2];
+}
+
+impl CommandSource for OpenLoop {
+    fn command(&mut self, t_s: f64, _: &Measurements) -> [f64; 2] {
+        [self.azimuth.at(t_s), self.elevation.at(t_s)]
+    }
+}
+
+/// Trace columns, SI units in the names.
+pub const TRACE_COLUMNS: [&str; 19] = [
+    "t_s",
+    "az_cmd_v",
+    "el_cmd_v",
+    "az_rad",
+    "el_rad",
+    "az_rate_rad_s",
+    "el_rate_rad_s",
+    "az_inertial_rate_rad_s",
+    "el_inertial_rate_rad_s",
+    "az_gyro_rad_s",
+    "el_gyro_rad_s",
+    "az_inertial_angle_rad",
+    "el_inertial_angle_rad",
+    "az_friction_nm",
+    "el_friction_nm",
+    "az_bristle_rad",
+    "el_bristle_rad",
+    "az_stuck",
+    "el_stuck",
+];
+
+/// Builds the integrator for a scenario's plant at `t = 0`.
+pub fn integrator_for(scenario: &Scenario) -> Integrator {
+    let i = &scenario.initial;
+    let mut y0 = [0.0; N];
+    y0[Q] = i.psi_rad;
+    y0[Q + 1] = i.theta_rad;
+    y0[V] = i.psi_dot_rad_s;
+    y0[V + 1] = i.theta_dot_rad_s;
+    let model = PlantModel {
+        params: scenario.plant,
+        base: scenario.base_motion.clone(),
+    };
+    Integrator::new(
+        model,
+        y0,
+        scenario.sensors.gyro,
+        scenario.simulation.step_s,
+        scenario.simulation.max_rate_rad_s,
+    )
+}
+
+/// The sensor readings of the integrator's current state.
+pub fn measure(scenario: &Scenario, it: &Integrator) -> Measurements {
+    let y = it.state();
+    let s = &scenario.sensors;
+    Measurements {
+        encoder_rad: [s.encoder.measure(y[Q]), s.encoder.measure(y[Q + 1])],
+        tach_rad_s: [s.tachometer.measure(y[V]), s.tachometer.measure(y[V + 1])],
+        gyro_rad_s: it.gyro_rates_rad_s(),
+    }
+}
+
+/// Runs a validated scenario with the given command source.
+pub fn simulate_with(
+    scenario: &Scenario,
+    source: &mut dyn CommandSource,
+) -> Result<RunOutput, SimError> {
+    let start = Instant::now();
+    let sim = &scenario.simulation;
+    let period = sim.sample_period_s();
+    let samples = (scenario.duration_s / period).round() as u64;
+    let steps = sim.steps_per_sample();
+    let decimation = u64::from(sim.samples_per_trace_row().max(1));
+    let mut it = integrator_for(scenario);
+    let mut trace =
+        Trace::with_capacity(TRACE_COLUMNS.to_vec(), (samples / decimation + 2) as usize);
+    let mut command = [0.0; 2];
+    for k in 0..samples {
+        let t = k as f64 * period;
+        let meas = measure(scenario, &it);
+        command = source.command(t, &meas);
+        if k % decimation == 0 {
+            record(&mut trace, &it, &meas, command);
+        }
+        it.advance(command, t, steps)?;
+    }
+    let meas = measure(scenario, &it);
+    record(&mut trace, &it, &meas, command);
+    let numerics = it.stats();
+    let metrics = metrics::open_loop(&trace, period * decimation as f64);
+    let summary = Summary {
+        scenario: scenario.name.clone(),
+        azel_version: env!("CARGO_PKG_VERSION").to_string(),
+        duration_s: scenario.duration_s,
+        control_rate_hz: sim.control_rate_hz,
+        step_s: sim.step_s,
+        friction_model: scenario.plant.friction_model.name().to_string(),
+        metrics,
+        specs: Vec::new(),
+        pass: true,
+        numerics,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    };
+    Ok(RunOutput { trace, summary })
+}
+
+/// Runs a validated scenario (its open-loop commands; zero commands without any).
 pub fn simulate(scenario: &Scenario) -> Result<RunOutput, SimError> {
-    Err(SimError::Invalid {
-        field: "simulate".into(),
-        value: scenario.name.clone(),
-        allowed: "(placeholder until the integrator lands)".into(),
-    })
+    let mut source = scenario.open_loop.clone().unwrap_or_default();
+    simulate_with(scenario, &mut source)
+}
+
+/// Appends the current state as one trace row.
+fn record(trace: &mut Trace, it: &Integrator, meas: &Measurements, command: [f64; 2]) {
+    let y = it.state();
+    let model = it.model();
+    let drive = model.drive_torque_nm(command);
+    let friction = model.friction_torque_nm(y, it.modes(), drive);
+    let w = it.inertial_rates_rad_s();
+    let lugre = model.params.friction_model == FrictionModel::Lugre;
+    let stuck = |i: usize| {
+        if it.modes()[i] == AxisMode::Stuck {
+            1.0
+        } else {
+            0.0
+        }
+    };
+    let z = |i: usize| if lugre { y[Z + i] } else { 0.0 };
+    trace.push(&[
+        it.time_s(),
+        command[0],
+        command[1],
+        y[Q],
+        y[Q + 1],
+        y[V],
+        y[V + 1],
+        w[0],
+        w[1],
+        meas.gyro_rad_s[0],
+        meas.gyro_rad_s[1],
+        y[PHI],
+        y[PHI + 1],
+        friction[0],
+        friction[1],
+        z(0),
+        z(1),
+        stuck(0),
+        stuck(1),
+    ]);
 }

@@ -1,0 +1,106 @@
+//! Benchmark: the open-loop 2-axis LuGre plant of the paper over 160 s of simulated
+//! time at the default step (0.5 ms, two steps per 1 kHz sample), under commands of
+//! a few volts (sines that reverse both axes). Reports simulated seconds per wall
+//! second and derivative evaluations per second, and checks that the sample loop
+//! allocates nothing after setup (a counting global allocator).
+//!
+//! Run: `cargo bench -p azel-sim --bench open_loop`.
+
+// A counting global allocator must implement the unsafe GlobalAlloc trait; it only
+// forwards to the system allocator.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::hint::black_box;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use azel_plant::{BaseMotion, FrictionModel, PlatformParams, SensorParams};
+use azel_sim::run::integrator_for;
+use azel_sim::scenario::{CommandProfile, InitialState, OpenLoop, Scenario, SimulationSettings};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+struct Counting;
+static ALLOCS: AtomicU64 = AtomicU64::new(0);
+// Forwards to the system allocator and counts allocations.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn scenario(friction: FrictionModel) -> Scenario {
+    Scenario {
+        name: "bench-open-loop".into(),
+        description: String::new(),
+        duration_s: 160.0,
+        plant: PlatformParams::paper(friction),
+        sensors: SensorParams::default(),
+        base_motion: BaseMotion::PaperEq15,
+        initial: InitialState {
+            theta_rad: 0.4,
+            ..Default::default()
+        },
+        simulation: SimulationSettings::default(),
+        open_loop: Some(OpenLoop {
+            azimuth: CommandProfile::Sine {
+                amplitude_v: 2.0,
+                frequency_hz: 0.2,
+                phase_rad: 0.0,
+                offset_v: 0.0,
+            },
+            elevation: CommandProfile::Sine {
+                amplitude_v: 1.5,
+                frequency_hz: 0.3,
+                phase_rad: 0.0,
+                offset_v: 0.0,
+            },
+        }),
+    }
+}
+
+/// The bare sample loop (no trace), as the closed loop will run it.
+fn run_loop(s: &Scenario) -> u64 {
+    let mut it = integrator_for(s);
+    let ol = s.open_loop.clone().unwrap();
+    let period = s.simulation.sample_period_s();
+    let steps = s.simulation.steps_per_sample();
+    let n = (s.duration_s / period).round() as u64;
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for k in 0..n {
+        let t = k as f64 * period;
+        it.advance([ol.azimuth.at(t), ol.elevation.at(t)], t, steps)
+            .unwrap();
+    }
+    let allocs = ALLOCS.load(Ordering::Relaxed) - before;
+    black_box(it.state());
+    assert_eq!(allocs, 0, "the sample loop allocated {allocs} times");
+    it.stats().derivative_evaluations
+}
+
+fn bench(c: &mut Criterion) {
+    for friction in [FrictionModel::Lugre, FrictionModel::Static] {
+        let s = scenario(friction);
+        let t0 = Instant::now();
+        let evals = run_loop(&s);
+        let wall = t0.elapsed().as_secs_f64();
+        println!(
+            "{}: 160 s simulated in {wall:.3} s: {:.0} simulated s per wall s, {:.2e} derivative evaluations/s, 0 allocations in the loop",
+            friction.name(),
+            160.0 / wall,
+            evals as f64 / wall
+        );
+        c.bench_function(&format!("open_loop_160s_{}", friction.name()), |b| {
+            b.iter(|| run_loop(&s))
+        });
+    }
+}
+
+criterion_group! { name = benches; config = Criterion::default().sample_size(10); targets = bench }
+criterion_main!(benches);
