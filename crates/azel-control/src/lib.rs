@@ -23,8 +23,16 @@
 //! formula. Every constructor validates and returns [`ConfigError`] naming the
 //! parameter and its allowed range.
 //!
-//! Cost: one [`PlatformController::step`] for both axes takes tens of
-//! nanoseconds on a desktop core (`benches/step.rs`).
+//! Cost: one [`PlatformController::step`] for both axes took about 45 ns in
+//! position mode and 75-81 ns in inertial mode (f64 and f32 alike) on a shared
+//! x86-64 core (`cargo bench -p azel-control --bench step -- --quick`,
+//! `benches/step.rs`). Size: the whole f32 controller links into 16.5 kB of
+//! Cortex-M4F code (`firmware-check/check.sh`). Robustness: commands are finite
+//! and within limits for arbitrary inputs, NaN and inf included
+//! (`tests/properties.rs`).
+//!
+//! Features: `std` (no-op today; additive), `serde` (Serialize/Deserialize on
+//! the gain and parameter structs, `deny_unknown_fields`; no_std compatible).
 //!
 //! # Example
 //!

@@ -47,3 +47,26 @@ pub(crate) fn saturate<T: Float>(x: T, lo: T, hi: T) -> T {
         x
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn saturate_maps_nan_and_clamps() {
+        assert_eq!(saturate(f64::NAN, -1.0, 2.0), 0.0);
+        assert_eq!(saturate(f64::NAN, 0.5, 2.0), 0.5);
+        assert_eq!(saturate(f64::INFINITY, -1.0, 2.0), 2.0);
+        assert_eq!(saturate(f64::NEG_INFINITY, -1.0, 2.0), -1.0);
+        assert_eq!(saturate(1.5_f32, -1.0, 2.0), 1.5);
+    }
+
+    #[test]
+    fn tame_keeps_sums_finite() {
+        let b = big::<f64>();
+        assert_eq!(tame(f64::NAN), 0.0);
+        assert_eq!(tame(f64::INFINITY), b);
+        assert!((tame(f64::INFINITY) * 4.0 + tame(f64::MAX) * 4.0).is_finite());
+        assert!((tame(f32::NEG_INFINITY) * 8.0).is_finite());
+    }
+}
