@@ -1,1 +1,8 @@
-//! Controller design and linear analysis (work in progress).
+//! Controller design and linear analysis for azimuth/elevation gimbals.
+
+pub mod error;
+pub mod poly;
+#[cfg(test)]
+mod test_util;
+
+pub use error::DesignError;
