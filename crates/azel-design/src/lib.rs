@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod poly;
+pub mod routh;
 #[cfg(test)]
 mod test_util;
 
