@@ -3,6 +3,7 @@
 pub mod error;
 pub mod poly;
 pub mod routh;
+pub mod tf;
 #[cfg(test)]
 mod test_util;
 

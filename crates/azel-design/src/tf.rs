@@ -1,0 +1,639 @@
+//! Continuous and discrete SISO transfer functions, state space, and exact ZOH discretization.
+//!
+//! - [`Tf`]: `G(s) = N(s)/D(s)`, `s` in rad/s, no pure delay. Series,
+//!   parallel and feedback are polynomial arithmetic (`G/(1 + G H)` is
+//!   `N_G D_H / (D_G D_H + N_G N_H)`); common factors are *not* cancelled, so
+//!   the closed-loop denominator is exactly the characteristic polynomial.
+//! - [`StateSpace`]: `x' = A x + B u`, `y = C x + D u` (controllable canonical
+//!   realisation of a proper [`Tf`]).
+//! - [`DiscreteSs`]: the zero-order-hold equivalent at sample time `T` (s):
+//!   `A_d = e^{A T}`, `B_d = int_0^T e^{A t} dt B`, computed exactly (to
+//!   rounding) as one matrix exponential of the augmented matrix
+//!   `[[A, B], [0, 0]] T`, whose exponential is `[[A_d, B_d], [0, 1]]`
+//!   (Van Loan); this needs no inverse of `A`, so integrators are fine.
+//! - [`DiscreteTf`]: `G(z) = N(z)/D(z)` with its sample time, e.g. the
+//!   forward-Euler PI `K_p + K_i T/(z - 1)` and a computational delay `z^-n`.
+//!
+//! Frequency responses: continuous at `s = j w`, discrete at `z = e^{j w T}`,
+//! `w` in rad/s for both, so one loop closure `w -> L(jw)` serves
+//! [`crate::margins`] in both cases.
+//!
+//! Numerical note: at fast sampling (`|p| T << 1`) the poles of `A_d` crowd near
+//! `z = 1` and the coefficients of a transfer function in `z` lose about
+//! `n log10(1/(|p| T))` digits. [`DiscreteSs::freq_response`] therefore evaluates
+//! `C (zI - A_d)^{-1} B_d + D` directly from the state space, which keeps full
+//! accuracy; [`DiscreteSs::to_tf`] is for display and slow sampling.
+
+use nalgebra::{Complex, DMatrix, DVector, RowDVector};
+
+use crate::error::{self, DesignError};
+use crate::poly::Poly;
+
+/// A continuous-time transfer function `N(s)/D(s)`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Tf {
+    num: Poly,
+    den: Poly,
+}
+
+fn poly_finite(name: &'static str, p: &Poly) -> Result<(), DesignError> {
+    for &c in p.coeffs_asc() {
+        error::finite(name, c)?;
+    }
+    Ok(())
+}
+
+/// `num(0)/den(0)` with common factors of the variable `x` removed first:
+/// the limit of the rational function at the origin (±inf for a pole there).
+fn ratio_at_origin(num: &Poly, den: &Poly) -> f64 {
+    if num.is_zero() {
+        return 0.0;
+    }
+    let ln = num.coeffs_asc().iter().take_while(|&&c| c == 0.0).count();
+    let ld = den.coeffs_asc().iter().take_while(|&&c| c == 0.0).count();
+    let (n0, d0) = (num.coeff(ln), den.coeff(ld));
+    match ln.cmp(&ld) {
+        core::cmp::Ordering::Greater => 0.0,
+        core::cmp::Ordering::Equal => n0 / d0,
+        core::cmp::Ordering::Less => f64::INFINITY.copysign(n0 * d0),
+    }
+}
+
+impl Tf {
+    /// `num/den`.
+    ///
+    /// # Errors
+    /// [`DesignError::ZeroPolynomial`] if `den` is zero, [`DesignError::NotFinite`]
+    /// for a non-finite coefficient.
+    pub fn new(num: Poly, den: Poly) -> Result<Self, DesignError> {
+        poly_finite("num", &num)?;
+        poly_finite("den", &den)?;
+        if den.is_zero() {
+            return Err(DesignError::ZeroPolynomial { name: "den" });
+        }
+        Ok(Self { num, den })
+    }
+
+    /// From descending coefficients: `Tf::from_desc(&[1.0], &[1.0, 1.0, 0.0])` is `1/(s^2 + s)`.
+    ///
+    /// # Errors
+    /// As [`Tf::new`].
+    pub fn from_desc(num: &[f64], den: &[f64]) -> Result<Self, DesignError> {
+        Self::new(Poly::from_desc(num), Poly::from_desc(den))
+    }
+
+    /// The static gain `k`.
+    pub fn gain(k: f64) -> Self {
+        Self {
+            num: Poly::constant(k),
+            den: Poly::constant(1.0),
+        }
+    }
+
+    /// Continuous PI controller `K_p + K_i/s = (K_p s + K_i)/s`.
+    pub fn pi(kp: f64, ki: f64) -> Self {
+        Self {
+            num: Poly::from_desc(&[kp, ki]),
+            den: Poly::x(),
+        }
+    }
+
+    /// Numerator polynomial in `s`.
+    pub fn num(&self) -> &Poly {
+        &self.num
+    }
+
+    /// Denominator polynomial in `s`.
+    pub fn den(&self) -> &Poly {
+        &self.den
+    }
+
+    /// True if `deg N <= deg D`.
+    pub fn is_proper(&self) -> bool {
+        self.num.degree().unwrap_or(0) <= self.den.degree().unwrap_or(0)
+    }
+
+    /// Value at a complex `s`.
+    pub fn eval(&self, s: Complex<f64>) -> Complex<f64> {
+        self.num.eval_complex(s) / self.den.eval_complex(s)
+    }
+
+    /// Frequency response `G(j w)`, `w` in rad/s.
+    pub fn freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        self.eval(Complex::new(0.0, omega_rad_s))
+    }
+
+    /// Series connection `self * other`.
+    pub fn series(&self, other: &Tf) -> Tf {
+        Tf {
+            num: &self.num * &other.num,
+            den: &self.den * &other.den,
+        }
+    }
+
+    /// Parallel connection `self + other`.
+    pub fn parallel(&self, other: &Tf) -> Tf {
+        Tf {
+            num: &(&self.num * &other.den) + &(&other.num * &self.den),
+            den: &self.den * &other.den,
+        }
+    }
+
+    /// Negative feedback `G/(1 + G H)` with `self = G` forward and `h = H` in the return path.
+    pub fn feedback(&self, h: &Tf) -> Tf {
+        Tf {
+            num: &self.num * &h.den,
+            den: &(&self.den * &h.den) + &(&self.num * &h.num),
+        }
+    }
+
+    /// Negative unity feedback `G/(1 + G)`.
+    pub fn feedback_unity(&self) -> Tf {
+        Tf {
+            num: self.num.clone(),
+            den: &self.den + &self.num,
+        }
+    }
+
+    /// Roots of the denominator.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn poles(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        self.den.roots()
+    }
+
+    /// Roots of the numerator (empty for a constant numerator).
+    ///
+    /// # Errors
+    /// As [`Poly::roots`] ([`DesignError::ZeroPolynomial`] for a zero numerator).
+    pub fn zeros(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        self.num.roots()
+    }
+
+    /// Poles of the unity negative feedback loop around `self`: roots of `D + N`.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn closed_loop_poles(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        (&self.den + &self.num).roots()
+    }
+
+    /// Steady-state gain `lim_{s->0} G(s)`: ±infinity with a pole at the origin, 0 with a zero there.
+    pub fn dc_gain(&self) -> f64 {
+        ratio_at_origin(&self.num, &self.den)
+    }
+
+    /// Controllable canonical realisation.
+    ///
+    /// # Errors
+    /// [`DesignError::Improper`] if `deg N > deg D`.
+    pub fn to_state_space(&self) -> Result<StateSpace, DesignError> {
+        let nd = self.den.degree().unwrap_or(0);
+        let nn = self.num.degree().unwrap_or(0);
+        if nn > nd {
+            return Err(DesignError::Improper {
+                name: "self",
+                num_degree: nn,
+                den_degree: nd,
+            });
+        }
+        let lead = self.den.leading();
+        let d = self.num.coeff(nd) / lead;
+        let a = DMatrix::from_fn(nd, nd, |i, j| {
+            if i + 1 == nd {
+                -self.den.coeff(j) / lead
+            } else if j == i + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let mut b = DVector::zeros(nd);
+        if nd > 0 {
+            b[nd - 1] = 1.0;
+        }
+        // Strictly proper part: N/lead - d D/lead.
+        let c = RowDVector::from_fn(nd, |_, j| {
+            self.num.coeff(j) / lead - d * self.den.coeff(j) / lead
+        });
+        Ok(StateSpace { a, b, c, d })
+    }
+
+    /// Exact zero-order-hold discretization at `sample_time_s`.
+    ///
+    /// # Errors
+    /// [`DesignError::NotPositive`] for a bad sample time, [`DesignError::Improper`]
+    /// for an improper transfer function.
+    pub fn c2d_zoh(&self, sample_time_s: f64) -> Result<DiscreteSs, DesignError> {
+        self.to_state_space()?.c2d_zoh(sample_time_s)
+    }
+}
+
+/// A continuous-time SISO state-space model `x' = A x + B u`, `y = C x + D u`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    /// State matrix `A` (n x n).
+    pub a: DMatrix<f64>,
+    /// Input vector `B` (n).
+    pub b: DVector<f64>,
+    /// Output row `C` (n).
+    pub c: RowDVector<f64>,
+    /// Feed-through `D`.
+    pub d: f64,
+}
+
+/// `C (zI - A)^{-1} B + D` at a complex point (LU solve).
+fn resolvent(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+    c: &RowDVector<f64>,
+    d: f64,
+    z: Complex<f64>,
+) -> Complex<f64> {
+    let n = a.nrows();
+    if n == 0 {
+        return Complex::new(d, 0.0);
+    }
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        let v = Complex::new(-a[(i, j)], 0.0);
+        if i == j { v + z } else { v }
+    });
+    let rhs = DVector::from_fn(n, |i, _| Complex::new(b[i], 0.0));
+    match m.lu().solve(&rhs) {
+        Some(x) => x
+            .iter()
+            .zip(c.iter())
+            .fold(Complex::new(d, 0.0), |acc, (xi, &ci)| acc + xi * ci),
+        // z is an eigenvalue of A: a pole on the evaluation contour.
+        None => Complex::new(f64::INFINITY, 0.0),
+    }
+}
+
+impl StateSpace {
+    /// Number of states.
+    pub fn order(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// Frequency response `C (j w I - A)^{-1} B + D`, `w` in rad/s.
+    pub fn freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        resolvent(
+            &self.a,
+            &self.b,
+            &self.c,
+            self.d,
+            Complex::new(0.0, omega_rad_s),
+        )
+    }
+
+    /// Exact zero-order-hold discretization at `sample_time_s` (augmented matrix exponential).
+    ///
+    /// # Errors
+    /// [`DesignError::NotPositive`] if the sample time is not a positive finite number.
+    pub fn c2d_zoh(&self, sample_time_s: f64) -> Result<DiscreteSs, DesignError> {
+        let t = error::positive("sample_time_s", sample_time_s)?;
+        let n = self.order();
+        let mut m = DMatrix::zeros(n + 1, n + 1);
+        m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * t));
+        m.view_mut((0, n), (n, 1)).copy_from(&(&self.b * t));
+        let e = m.exp();
+        Ok(DiscreteSs {
+            ad: e.view((0, 0), (n, n)).into_owned(),
+            bd: e.view((0, n), (n, 1)).column(0).into_owned(),
+            c: self.c.clone(),
+            d: self.d,
+            sample_time_s: t,
+        })
+    }
+}
+
+/// Characteristic polynomial `det(x I - M)` from the eigenvalues.
+fn char_poly(m: &DMatrix<f64>) -> Poly {
+    let eig: Vec<_> = m.complex_eigenvalues().iter().copied().collect();
+    Poly::from_roots(&eig)
+}
+
+/// A discrete-time SISO state-space model `x[k+1] = A_d x[k] + B_d u[k]`, `y = C x + D u`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteSs {
+    /// State matrix `A_d`.
+    pub ad: DMatrix<f64>,
+    /// Input vector `B_d`.
+    pub bd: DVector<f64>,
+    /// Output row `C`.
+    pub c: RowDVector<f64>,
+    /// Feed-through `D`.
+    pub d: f64,
+    /// Sample time `T`, s.
+    pub sample_time_s: f64,
+}
+
+impl DiscreteSs {
+    /// Frequency response on the unit circle, `z = e^{j w T}`, `w` in rad/s.
+    pub fn freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        let z = Complex::from_polar(1.0, omega_rad_s * self.sample_time_s);
+        resolvent(&self.ad, &self.bd, &self.c, self.d, z)
+    }
+
+    /// Transfer function in `z`: `D(z) = det(zI - A_d)`, and
+    /// `N(z) = det(zI - A_d + B_d C) - D(z) + d D(z)` (the SISO determinant identity).
+    /// Ill-conditioned at fast sampling (see the module docs).
+    pub fn to_tf(&self) -> DiscreteTf {
+        let den = char_poly(&self.ad);
+        let closed = &self.ad - &self.bd * &self.c;
+        let num = &(&char_poly(&closed) - &den) + &den.scale(self.d);
+        DiscreteTf {
+            num,
+            den,
+            sample_time_s: self.sample_time_s,
+        }
+    }
+}
+
+/// A discrete-time transfer function `N(z)/D(z)` at sample time `T`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DiscreteTf {
+    num: Poly,
+    den: Poly,
+    sample_time_s: f64,
+}
+
+impl DiscreteTf {
+    /// `num/den` at `sample_time_s`.
+    ///
+    /// # Errors
+    /// [`DesignError::ZeroPolynomial`] if `den` is zero, [`DesignError::NotFinite`]
+    /// for a non-finite coefficient, [`DesignError::NotPositive`] for a bad sample time.
+    pub fn new(num: Poly, den: Poly, sample_time_s: f64) -> Result<Self, DesignError> {
+        poly_finite("num", &num)?;
+        poly_finite("den", &den)?;
+        if den.is_zero() {
+            return Err(DesignError::ZeroPolynomial { name: "den" });
+        }
+        let sample_time_s = error::positive("sample_time_s", sample_time_s)?;
+        Ok(Self {
+            num,
+            den,
+            sample_time_s,
+        })
+    }
+
+    /// Forward-Euler PI `K_p + K_i T/(z - 1) = (K_p z + K_i T - K_p)/(z - 1)`.
+    ///
+    /// # Errors
+    /// [`DesignError::NotFinite`] for non-finite gains, [`DesignError::NotPositive`]
+    /// for a bad sample time.
+    pub fn pi_forward_euler(kp: f64, ki: f64, sample_time_s: f64) -> Result<Self, DesignError> {
+        error::finite("kp", kp)?;
+        error::finite("ki", ki)?;
+        let t = error::positive("sample_time_s", sample_time_s)?;
+        Self::new(
+            Poly::from_desc(&[kp, ki * t - kp]),
+            Poly::from_desc(&[1.0, -1.0]),
+            t,
+        )
+    }
+
+    /// The delay `z^{-n}` (`n` samples, e.g. `n = 1` for a one-sample computational delay).
+    ///
+    /// # Errors
+    /// [`DesignError::NotPositive`] for a bad sample time.
+    pub fn delay(samples: usize, sample_time_s: f64) -> Result<Self, DesignError> {
+        Self::new(
+            Poly::constant(1.0),
+            Poly::constant(1.0).shift(samples),
+            sample_time_s,
+        )
+    }
+
+    /// Numerator polynomial in `z`.
+    pub fn num(&self) -> &Poly {
+        &self.num
+    }
+
+    /// Denominator polynomial in `z`.
+    pub fn den(&self) -> &Poly {
+        &self.den
+    }
+
+    /// Sample time `T`, s.
+    pub fn sample_time_s(&self) -> f64 {
+        self.sample_time_s
+    }
+
+    /// Value at a complex `z`.
+    pub fn eval(&self, z: Complex<f64>) -> Complex<f64> {
+        self.num.eval_complex(z) / self.den.eval_complex(z)
+    }
+
+    /// Frequency response at `z = e^{j w T}`, `w` in rad/s.
+    pub fn freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        self.eval(Complex::from_polar(1.0, omega_rad_s * self.sample_time_s))
+    }
+
+    fn same_rate(&self, other: &Self) -> Result<(), DesignError> {
+        if self.sample_time_s == other.sample_time_s {
+            Ok(())
+        } else {
+            Err(DesignError::SampleTimeMismatch {
+                left_s: self.sample_time_s,
+                right_s: other.sample_time_s,
+            })
+        }
+    }
+
+    /// Series connection `self * other`.
+    ///
+    /// # Errors
+    /// [`DesignError::SampleTimeMismatch`] if the sample times differ.
+    pub fn series(&self, other: &Self) -> Result<Self, DesignError> {
+        self.same_rate(other)?;
+        Ok(Self {
+            num: &self.num * &other.num,
+            den: &self.den * &other.den,
+            sample_time_s: self.sample_time_s,
+        })
+    }
+
+    /// Parallel connection `self + other`.
+    ///
+    /// # Errors
+    /// [`DesignError::SampleTimeMismatch`] if the sample times differ.
+    pub fn parallel(&self, other: &Self) -> Result<Self, DesignError> {
+        self.same_rate(other)?;
+        Ok(Self {
+            num: &(&self.num * &other.den) + &(&other.num * &self.den),
+            den: &self.den * &other.den,
+            sample_time_s: self.sample_time_s,
+        })
+    }
+
+    /// Negative feedback `G/(1 + G H)`.
+    ///
+    /// # Errors
+    /// [`DesignError::SampleTimeMismatch`] if the sample times differ.
+    pub fn feedback(&self, h: &Self) -> Result<Self, DesignError> {
+        self.same_rate(h)?;
+        Ok(Self {
+            num: &self.num * &h.den,
+            den: &(&self.den * &h.den) + &(&self.num * &h.num),
+            sample_time_s: self.sample_time_s,
+        })
+    }
+
+    /// Negative unity feedback `G/(1 + G)`.
+    pub fn feedback_unity(&self) -> Self {
+        Self {
+            num: self.num.clone(),
+            den: &self.den + &self.num,
+            sample_time_s: self.sample_time_s,
+        }
+    }
+
+    /// Roots of the denominator.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn poles(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        self.den.roots()
+    }
+
+    /// Poles of the unity negative feedback loop around `self`: roots of `D + N`.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn closed_loop_poles(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        (&self.den + &self.num).roots()
+    }
+
+    /// True if every pole is strictly inside the unit circle.
+    ///
+    /// # Errors
+    /// As [`Poly::roots`].
+    pub fn is_stable(&self) -> Result<bool, DesignError> {
+        Ok(self.poles()?.iter().all(|p| p.norm() < 1.0))
+    }
+
+    /// Steady-state gain `lim_{z->1} G(z)` (±infinity with a pole at `z = 1`).
+    pub fn dc_gain(&self) -> f64 {
+        // Substitute z = 1 + x and take the limit at x = 0.
+        let shift = |p: &Poly| {
+            let x1 = Poly::from_desc(&[1.0, 1.0]);
+            p.coeffs_asc()
+                .iter()
+                .rev()
+                .fold(Poly::from_asc(&[]), |acc, &c| &(&acc * &x1) + &Poly::constant(c))
+        };
+        ratio_at_origin(&shift(&self.num), &shift(&self.den))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::assert_close;
+
+    #[test]
+    fn interconnections_and_evaluation() {
+        let g = Tf::from_desc(&[1.0], &[1.0, 1.0]).unwrap(); // 1/(s+1)
+        let h = Tf::from_desc(&[2.0], &[1.0, 3.0]).unwrap(); // 2/(s+3)
+        let s = g.series(&h);
+        assert_eq!(s.den().coeffs_desc(), vec![1.0, 4.0, 3.0]);
+        let p = g.parallel(&h); // (s + 3 + 2 s + 2)/((s+1)(s+3))
+        assert_eq!(p.num().coeffs_desc(), vec![3.0, 5.0]);
+        let f = g.feedback(&h); // (s+3)/((s+1)(s+3) + 2)
+        assert_eq!(f.den().coeffs_desc(), vec![1.0, 4.0, 5.0]);
+        assert_close("dc of feedback", f.dc_gain(), 3.0 / 5.0, 0.0, 1e-15);
+        let u = g.feedback_unity(); // 1/(s+2)
+        assert_eq!(u.den().coeffs_desc(), vec![1.0, 2.0]);
+        let v = g.freq_response(1.0); // 1/(1+j) = (1-j)/2
+        assert_close("Re", v.re, 0.5, 1e-15, 0.0);
+        assert_close("Im", v.im, -0.5, 1e-15, 0.0);
+        let integ = Tf::from_desc(&[1.0], &[1.0, 0.0]).unwrap();
+        assert_eq!(integ.dc_gain(), f64::INFINITY);
+        assert_eq!(Tf::from_desc(&[1.0, 0.0], &[1.0, 1.0]).unwrap().dc_gain(), 0.0);
+        let cl = Tf::from_desc(&[2.0], &[1.0, 3.0, 0.0]).unwrap();
+        let mut poles = cl.closed_loop_poles().unwrap(); // s^2 + 3 s + 2
+        poles.sort_by(|a, b| a.re.total_cmp(&b.re));
+        assert_close("pole 1", poles[0].re, -2.0, 1e-12, 0.0);
+        assert_close("pole 2", poles[1].re, -1.0, 1e-12, 0.0);
+    }
+
+    #[test]
+    fn state_space_reproduces_tf() {
+        let g = Tf::from_desc(&[2.0, 1.0, 5.0], &[3.0, 1.0, 4.0, 2.0]).unwrap();
+        let ss = g.to_state_space().unwrap();
+        for w in [0.01, 0.3, 1.0, 7.0, 100.0] {
+            let (a, b) = (g.freq_response(w), ss.freq_response(w));
+            assert!((a - b).norm() <= 1e-12 * a.norm(), "w = {w}: {a} vs {b}");
+        }
+        let biproper = Tf::from_desc(&[2.0, 1.0], &[1.0, 3.0]).unwrap();
+        assert_close("D", biproper.to_state_space().unwrap().d, 2.0, 0.0, 1e-15);
+        assert!(matches!(
+            Tf::from_desc(&[1.0, 0.0, 0.0], &[1.0, 1.0]).unwrap().to_state_space(),
+            Err(DesignError::Improper { .. })
+        ));
+    }
+
+    /// ZOH of 1/(s + a) is `(1 - e^{-aT})/a / (z - e^{-aT})`.
+    #[test]
+    fn zoh_first_order_exact() {
+        let (a, t) = (3.0, 0.1);
+        let d = Tf::from_desc(&[1.0], &[1.0, a]).unwrap().c2d_zoh(t).unwrap().to_tf();
+        let p = (-a * t).exp();
+        let lead = d.den().leading();
+        assert_close("pole", -d.den().coeff(0) / lead, p, 0.0, 1e-14);
+        assert_close("gain", d.num().coeff(0) / lead, (1.0 - p) / a, 0.0, 1e-13);
+        assert_close("dc", d.dc_gain(), 1.0 / a, 0.0, 1e-12);
+    }
+
+    /// ZOH of the double integrator 1/s^2 is `T^2 (z + 1) / (2 (z - 1)^2)`.
+    #[test]
+    fn zoh_double_integrator_exact() {
+        let t = 0.05;
+        let dss = Tf::from_desc(&[1.0], &[1.0, 0.0, 0.0]).unwrap().c2d_zoh(t).unwrap();
+        let d = dss.to_tf();
+        let lead = d.den().leading();
+        let den: Vec<f64> = d.den().coeffs_desc().iter().map(|c| c / lead).collect();
+        let num: Vec<f64> = d.num().coeffs_desc().iter().map(|c| c / lead).collect();
+        assert_close("den z^1", den[1], -2.0, 1e-12, 0.0);
+        assert_close("den z^0", den[2], 1.0, 1e-12, 0.0);
+        assert_close("num z^1", num[num.len() - 2], t * t / 2.0, 1e-14, 1e-9);
+        assert_close("num z^0", num[num.len() - 1], t * t / 2.0, 1e-14, 1e-9);
+        // The state-space response agrees with the exact formula on the unit circle.
+        let exact = |w: f64| {
+            let z = Complex::from_polar(1.0, w * t);
+            (z + 1.0) * (t * t / 2.0) / ((z - 1.0) * (z - 1.0))
+        };
+        for w in [0.1, 1.0, 10.0, 60.0] {
+            let (a, b) = (dss.freq_response(w), exact(w));
+            assert!((a - b).norm() <= 1e-10 * b.norm(), "w = {w}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn discrete_pi_and_delay() {
+        let t = 1e-3;
+        let c = DiscreteTf::pi_forward_euler(2.0, 50.0, t).unwrap();
+        // u[k] = u[k-1] + kp e[k] + (ki T - kp) e[k-1]; at z = e^{jwT} -> kp + ki T/(z - 1)
+        let w = 10.0;
+        let z = Complex::from_polar(1.0, w * t);
+        let expected = Complex::new(2.0, 0.0) + (50.0 * t) / (z - 1.0);
+        assert!((c.freq_response(w) - expected).norm() < 1e-12);
+        let d = DiscreteTf::delay(1, t).unwrap();
+        let v = d.freq_response(w);
+        assert_close("|z^-1|", v.norm(), 1.0, 1e-15, 0.0);
+        assert_close("arg z^-1", v.arg(), -w * t, 1e-15, 0.0);
+        assert_eq!(c.dc_gain(), f64::INFINITY);
+        let g = DiscreteTf::new(Poly::constant(0.5), Poly::from_desc(&[1.0, -0.5]), t).unwrap();
+        assert!(g.is_stable().unwrap());
+        assert_close("dc", g.dc_gain(), 1.0, 0.0, 1e-15);
+        assert!(matches!(
+            g.series(&DiscreteTf::delay(1, 2e-3).unwrap()),
+            Err(DesignError::SampleTimeMismatch { .. })
+        ));
+        let cl = g.series(&c).unwrap().feedback_unity();
+        assert_eq!(cl.den().degree(), Some(2));
+    }
+}
