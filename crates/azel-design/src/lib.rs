@@ -1,10 +1,11 @@
 //! Controller design and linear analysis for azimuth/elevation gimbals.
 
 pub mod error;
+pub mod margins;
 pub mod poly;
 pub mod routh;
-pub mod tf;
 #[cfg(test)]
 mod test_util;
+pub mod tf;
 
 pub use error::DesignError;

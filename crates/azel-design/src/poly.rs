@@ -137,7 +137,10 @@ impl Poly {
     /// `sum_i |c_i| |x|^i`: the scale against which `|p(x)|` is judged.
     pub fn abs_eval(&self, x: Complex<f64>) -> f64 {
         let m = x.norm();
-        self.coeffs.iter().rev().fold(0.0, |acc, &c| acc * m + c.abs())
+        self.coeffs
+            .iter()
+            .rev()
+            .fold(0.0, |acc, &c| acc * m + c.abs())
     }
 
     /// Derivative `dp/dx`.
@@ -281,7 +284,11 @@ impl Add for &Poly {
     type Output = Poly;
     fn add(self, rhs: &Poly) -> Poly {
         let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::from_asc(&(0..n).map(|i| self.coeff(i) + rhs.coeff(i)).collect::<Vec<_>>())
+        Poly::from_asc(
+            &(0..n)
+                .map(|i| self.coeff(i) + rhs.coeff(i))
+                .collect::<Vec<_>>(),
+        )
     }
 }
 
@@ -289,7 +296,11 @@ impl Sub for &Poly {
     type Output = Poly;
     fn sub(self, rhs: &Poly) -> Poly {
         let n = self.coeffs.len().max(rhs.coeffs.len());
-        Poly::from_asc(&(0..n).map(|i| self.coeff(i) - rhs.coeff(i)).collect::<Vec<_>>())
+        Poly::from_asc(
+            &(0..n)
+                .map(|i| self.coeff(i) - rhs.coeff(i))
+                .collect::<Vec<_>>(),
+        )
     }
 }
 
@@ -347,7 +358,10 @@ mod tests {
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .unwrap();
             let g = got.remove(k);
-            assert!((g - e).norm() <= tol * (1.0 + e.norm()), "root {e} computed as {g}");
+            assert!(
+                (g - e).norm() <= tol * (1.0 + e.norm()),
+                "root {e} computed as {g}"
+            );
         }
     }
 
@@ -384,7 +398,14 @@ mod tests {
             * &Poly::from_desc(&[1.0, 0.0, 0.0]);
         assert_roots(
             &p,
-            &[c(-1., 2.), c(-1., -2.), c(0., 1.), c(0., -1.), c(0., 0.), c(0., 0.)],
+            &[
+                c(-1., 2.),
+                c(-1., -2.),
+                c(0., 1.),
+                c(0., -1.),
+                c(0., 0.),
+                c(0., 0.),
+            ],
             1e-12,
         );
     }

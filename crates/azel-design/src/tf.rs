@@ -523,7 +523,9 @@ impl DiscreteTf {
             p.coeffs_asc()
                 .iter()
                 .rev()
-                .fold(Poly::from_asc(&[]), |acc, &c| &(&acc * &x1) + &Poly::constant(c))
+                .fold(Poly::from_asc(&[]), |acc, &c| {
+                    &(&acc * &x1) + &Poly::constant(c)
+                })
         };
         ratio_at_origin(&shift(&self.num), &shift(&self.den))
     }
@@ -552,7 +554,10 @@ mod tests {
         assert_close("Im", v.im, -0.5, 1e-15, 0.0);
         let integ = Tf::from_desc(&[1.0], &[1.0, 0.0]).unwrap();
         assert_eq!(integ.dc_gain(), f64::INFINITY);
-        assert_eq!(Tf::from_desc(&[1.0, 0.0], &[1.0, 1.0]).unwrap().dc_gain(), 0.0);
+        assert_eq!(
+            Tf::from_desc(&[1.0, 0.0], &[1.0, 1.0]).unwrap().dc_gain(),
+            0.0
+        );
         let cl = Tf::from_desc(&[2.0], &[1.0, 3.0, 0.0]).unwrap();
         let mut poles = cl.closed_loop_poles().unwrap(); // s^2 + 3 s + 2
         poles.sort_by(|a, b| a.re.total_cmp(&b.re));
@@ -571,7 +576,9 @@ mod tests {
         let biproper = Tf::from_desc(&[2.0, 1.0], &[1.0, 3.0]).unwrap();
         assert_close("D", biproper.to_state_space().unwrap().d, 2.0, 0.0, 1e-15);
         assert!(matches!(
-            Tf::from_desc(&[1.0, 0.0, 0.0], &[1.0, 1.0]).unwrap().to_state_space(),
+            Tf::from_desc(&[1.0, 0.0, 0.0], &[1.0, 1.0])
+                .unwrap()
+                .to_state_space(),
             Err(DesignError::Improper { .. })
         ));
     }
@@ -580,7 +587,11 @@ mod tests {
     #[test]
     fn zoh_first_order_exact() {
         let (a, t) = (3.0, 0.1);
-        let d = Tf::from_desc(&[1.0], &[1.0, a]).unwrap().c2d_zoh(t).unwrap().to_tf();
+        let d = Tf::from_desc(&[1.0], &[1.0, a])
+            .unwrap()
+            .c2d_zoh(t)
+            .unwrap()
+            .to_tf();
         let p = (-a * t).exp();
         let lead = d.den().leading();
         assert_close("pole", -d.den().coeff(0) / lead, p, 0.0, 1e-14);
@@ -592,7 +603,10 @@ mod tests {
     #[test]
     fn zoh_double_integrator_exact() {
         let t = 0.05;
-        let dss = Tf::from_desc(&[1.0], &[1.0, 0.0, 0.0]).unwrap().c2d_zoh(t).unwrap();
+        let dss = Tf::from_desc(&[1.0], &[1.0, 0.0, 0.0])
+            .unwrap()
+            .c2d_zoh(t)
+            .unwrap();
         let d = dss.to_tf();
         let lead = d.den().leading();
         let den: Vec<f64> = d.den().coeffs_desc().iter().map(|c| c / lead).collect();
