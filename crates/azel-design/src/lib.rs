@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod margins;
+pub mod paper;
 pub mod poly;
 pub mod routh;
 #[cfg(test)]

@@ -275,13 +275,13 @@ pub struct SensitivityPeak {
 pub fn sensitivity_peak(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> SensitivityPeak {
     let s = |x: f64| 1.0 / (Complex::new(1.0, 0.0) + l(x)).norm();
     let w = grid.omegas();
-    let (k, _) = w
-        .iter()
-        .map(|&x| s(x))
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |best, (i, v)| {
-            if v > best.1 { (i, v) } else { best }
-        });
+    let (k, _) =
+        w.iter()
+            .map(|&x| s(x))
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (i, v)| {
+                if v > best.1 { (i, v) } else { best }
+            });
     let (mut lo, mut hi) = (
         w[k.saturating_sub(1)].ln(),
         w[(k + 1).min(w.len() - 1)].ln(),
