@@ -1,1 +1,31 @@
-fn main() {}
+//! Cost of the Fig. 6 phase-margin map: 200 x 200 gain pairs of the outer PI
+//! loop (14) with K = 3.5, a = 0.95, a 20 Hz gyro with damping 0.7, and the
+//! default 400-point frequency grid. Run: `cargo bench -p azel-design --bench phase_map`.
+
+use azel_design::map::{GainRange, MapSpec, phase_margin_map};
+use azel_design::paper::GyroLoop;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let g = GyroLoop::new(3.5, 0.95, 2.0 * std::f64::consts::PI * 20.0, 0.7).expect("valid loop");
+    let spec = MapSpec::new(
+        GainRange {
+            min: 0.25,
+            max: 55.0,
+            count: 200,
+        },
+        GainRange {
+            min: 1.0,
+            max: 1500.0,
+            count: 200,
+        },
+    )
+    .expect("valid spec");
+    c.bench_function("phase_map_200x200", |b| {
+        b.iter(|| phase_margin_map(black_box(&g), black_box(&spec)).expect("map"))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

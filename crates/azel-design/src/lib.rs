@@ -1,6 +1,7 @@
 //! Controller design and linear analysis for azimuth/elevation gimbals.
 
 pub mod error;
+pub mod map;
 pub mod margins;
 pub mod paper;
 pub mod poly;
