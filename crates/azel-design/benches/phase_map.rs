@@ -4,7 +4,7 @@
 
 use azel_design::map::{GainRange, MapSpec, phase_margin_map};
 use azel_design::paper::GyroLoop;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::Criterion;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -27,5 +27,10 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
-criterion_main!(benches);
+// A hand-written main instead of `criterion_group!`, whose generated public
+// function would trip the workspace's `missing_docs` lint.
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    bench(&mut c);
+    c.final_summary();
+}

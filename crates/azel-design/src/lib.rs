@@ -1,4 +1,59 @@
 //! Controller design and linear analysis for azimuth/elevation gimbals.
+//!
+//! Pure `f64` design-time math: the paper's gain formulas and the linear-systems
+//! tools to check them. Gains computed here are plain numbers handed to the
+//! run-time controllers; nothing here runs in a control step.
+//!
+//! | module | computes |
+//! |---|---|
+//! | [`poly`] | real polynomials, roots by balanced companion-matrix eigenvalues with a backward-error check |
+//! | [`routh`] | Routh-Hurwitz test: stable / marginal / unstable and the number of RHP roots |
+//! | [`tf`] | continuous and discrete transfer functions, state space, exact ZOH discretization, discrete PI and delay |
+//! | [`margins`] | gain, phase and delay margins, `M_s`, closed-loop bandwidth of any loop given as `w -> L(jw)` |
+//! | [`paper`] | eqs. (6)-(14) of the paper with the unit corrections of `NOTES.md` |
+//! | [`map`] | the phase-margin map of Fig. 6 and the boundary (14) |
+//!
+//! Units follow the paper as corrected in `NOTES.md`: command in volts, axis
+//! torque `R K_tau u` in N m, angles in rad, frequencies in rad/s, times in s.
+//!
+//! Accuracy and cost, each shown by a test or bench: roots have relative
+//! backward error below [`poly::ROOT_BACKWARD_TOL`] (checked on every call);
+//! margins of textbook loops match closed forms to 1e-9 relative
+//! (`margins::tests`); a 200 x 200 map takes about 18 ms in release on a
+//! shared 2-core machine (`benches/phase_map.rs`).
+//!
+//! # Example
+//!
+//! Design the outer PI of the azimuth gyro loop (14) and check its margins,
+//! continuous and sampled at 1 kHz:
+//!
+//! ```
+//! use azel_design::margins::{margins, FreqGrid};
+//! use azel_design::paper::GyroLoop;
+//! use azel_design::tf::DiscreteTf;
+//!
+//! // K = 3.5, a = 0.95 1/s, a 20 Hz gyro with damping 0.7.
+//! let g = GyroLoop::new(3.5, 0.95, 2.0 * std::f64::consts::PI * 20.0, 0.7)?;
+//! let kp = 5.0;
+//! let ki_max = g.ki_max(kp).expect("kp inside the stable range");
+//! let ki = 0.1 * ki_max;
+//! assert!(g.is_stable(kp, ki));
+//!
+//! let m = margins(|w| g.loop_freq_response(kp, ki, w), &FreqGrid::default());
+//! assert!(m.phase_margin_deg() > 30.0);
+//!
+//! // The same loop sampled at 1 kHz: ZOH plant, forward-Euler PI, one-sample delay.
+//! let t = 1e-3;
+//! let plant = g.plant_tf()?.c2d_zoh(t)?;
+//! let pi = DiscreteTf::pi_forward_euler(kp, ki, t)?;
+//! let delay = DiscreteTf::delay(1, t)?;
+//! let md = margins(
+//!     |w| pi.freq_response(w) * delay.freq_response(w) * plant.freq_response(w),
+//!     &FreqGrid::up_to_nyquist(1e-3, t, 4000)?,
+//! );
+//! assert!(md.phase_margin_deg() < m.phase_margin_deg());
+//! # Ok::<(), azel_design::DesignError>(())
+//! ```
 
 pub mod error;
 pub mod map;

@@ -741,11 +741,11 @@ mod tests {
         assert_close("T", h.period_s, 4.0 * 50.0 * 11.0 / 500.0, 0.0, 1e-14);
         // zeta = 0.5: M = exp(-pi 0.5/sqrt(0.75)) = 0.163033...
         let h = hunting_estimate(side, 108.0, 1.335, 50.0, 500.0, 0.5).unwrap();
-        assert_close("M", h.overshoot, 0.163_033_534_821_580, 0.0, 1e-12);
+        assert_close("M", h.overshoot, 0.163_033_534_821_58, 0.0, 1e-12);
         assert_close(
             "A",
             h.amplitude_rad,
-            1.163_033_534_821_580 / (2.0 * 144.18 * 50.0),
+            1.163_033_534_821_58 / (2.0 * 144.18 * 50.0),
             0.0,
             1e-12,
         );

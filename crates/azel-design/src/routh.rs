@@ -125,12 +125,12 @@ pub fn routh_hurwitz(p: &Poly) -> Result<RouthReport, DesignError> {
             break;
         }
         let (r0, r1) = (rows[k - 1].clone(), rows[k].clone());
-        for j in 0..width {
+        for (j, slot) in rows[k + 1].iter_mut().enumerate() {
             let a = r1[0] * r0.get(j + 1).copied().unwrap_or(0.0);
             let b = r0[0] * r1.get(j + 1).copied().unwrap_or(0.0);
             let v = (a - b) / r1[0];
             let cancel = CANCEL_TOL * (a.abs() + b.abs()) / r1[0].abs();
-            rows[k + 1][j] = if v.abs() <= cancel { 0.0 } else { v };
+            *slot = if v.abs() <= cancel { 0.0 } else { v };
         }
     }
     let first_column: Vec<f64> = rows.iter().map(|r| r[0]).collect();
