@@ -189,35 +189,7 @@ impl Tf {
     /// # Errors
     /// [`DesignError::Improper`] if `deg N > deg D`.
     pub fn to_state_space(&self) -> Result<StateSpace, DesignError> {
-        let nd = self.den.degree().unwrap_or(0);
-        let nn = self.num.degree().unwrap_or(0);
-        if nn > nd {
-            return Err(DesignError::Improper {
-                name: "self",
-                num_degree: nn,
-                den_degree: nd,
-            });
-        }
-        let lead = self.den.leading();
-        let d = self.num.coeff(nd) / lead;
-        let a = DMatrix::from_fn(nd, nd, |i, j| {
-            if i + 1 == nd {
-                -self.den.coeff(j) / lead
-            } else if j == i + 1 {
-                1.0
-            } else {
-                0.0
-            }
-        });
-        let mut b = DVector::zeros(nd);
-        if nd > 0 {
-            b[nd - 1] = 1.0;
-        }
-        // Strictly proper part: N/lead - d D/lead.
-        let c = RowDVector::from_fn(nd, |_, j| {
-            self.num.coeff(j) / lead - d * self.den.coeff(j) / lead
-        });
-        Ok(StateSpace { a, b, c, d })
+        canonical(&self.num, &self.den)
     }
 
     /// Exact zero-order-hold discretization at `sample_time_s`.
@@ -228,6 +200,38 @@ impl Tf {
     pub fn c2d_zoh(&self, sample_time_s: f64) -> Result<DiscreteSs, DesignError> {
         self.to_state_space()?.c2d_zoh(sample_time_s)
     }
+}
+
+/// Controllable canonical realisation of a proper `num/den` (the same matrices
+/// serve continuous and discrete time).
+fn canonical(num: &Poly, den: &Poly) -> Result<StateSpace, DesignError> {
+    let nd = den.degree().unwrap_or(0);
+    let nn = num.degree().unwrap_or(0);
+    if nn > nd {
+        return Err(DesignError::Improper {
+            name: "self",
+            num_degree: nn,
+            den_degree: nd,
+        });
+    }
+    let lead = den.leading();
+    let d = num.coeff(nd) / lead;
+    let a = DMatrix::from_fn(nd, nd, |i, j| {
+        if i + 1 == nd {
+            -den.coeff(j) / lead
+        } else if j == i + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let mut b = DVector::zeros(nd);
+    if nd > 0 {
+        b[nd - 1] = 1.0;
+    }
+    // Strictly proper part: N/lead - d D/lead.
+    let c = RowDVector::from_fn(nd, |_, j| num.coeff(j) / lead - d * den.coeff(j) / lead);
+    Ok(StateSpace { a, b, c, d })
 }
 
 /// A continuous-time SISO state-space model `x' = A x + B u`, `y = C x + D u`.
@@ -336,6 +340,65 @@ impl DiscreteSs {
         resolvent(&self.ad, &self.bd, &self.c, self.d, z)
     }
 
+    /// Series connection: `self` first, then `next` (`y = next(self(u))`).
+    ///
+    /// # Errors
+    /// [`DesignError::SampleTimeMismatch`] if the sample times differ.
+    pub fn series(&self, next: &DiscreteSs) -> Result<DiscreteSs, DesignError> {
+        if self.sample_time_s != next.sample_time_s {
+            return Err(DesignError::SampleTimeMismatch {
+                left_s: self.sample_time_s,
+                right_s: next.sample_time_s,
+            });
+        }
+        let (n1, n2) = (self.ad.nrows(), next.ad.nrows());
+        let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
+        a.view_mut((0, 0), (n1, n1)).copy_from(&self.ad);
+        a.view_mut((n1, n1), (n2, n2)).copy_from(&next.ad);
+        a.view_mut((n1, 0), (n2, n1))
+            .copy_from(&(&next.bd * &self.c));
+        let mut b = DVector::zeros(n1 + n2);
+        b.rows_mut(0, n1).copy_from(&self.bd);
+        b.rows_mut(n1, n2).copy_from(&(&next.bd * self.d));
+        let mut c = RowDVector::zeros(n1 + n2);
+        c.columns_mut(0, n1).copy_from(&(&self.c * next.d));
+        c.columns_mut(n1, n2).copy_from(&next.c);
+        Ok(DiscreteSs {
+            ad: a,
+            bd: b,
+            c,
+            d: self.d * next.d,
+            sample_time_s: self.sample_time_s,
+        })
+    }
+
+    /// Poles of the unity negative feedback loop `u = r - y` around `self`:
+    /// eigenvalues of `A_d - B_d C / (1 + D)`.
+    ///
+    /// # Errors
+    /// [`DesignError::Infeasible`] if `1 + D = 0` (an algebraic loop without solution).
+    pub fn closed_loop_poles(&self) -> Result<Vec<Complex<f64>>, DesignError> {
+        let den = 1.0 + self.d;
+        if den == 0.0 {
+            return Err(DesignError::Infeasible {
+                name: "d",
+                value: self.d,
+                reason: "1 + D = 0: the unity feedback loop is not well posed",
+            });
+        }
+        let acl = &self.ad - &self.bd * &self.c / den;
+        Ok(acl.complex_eigenvalues().iter().copied().collect())
+    }
+
+    /// True if the unity negative feedback loop around `self` has every pole
+    /// strictly inside the unit circle.
+    ///
+    /// # Errors
+    /// As [`DiscreteSs::closed_loop_poles`].
+    pub fn closed_loop_is_stable(&self) -> Result<bool, DesignError> {
+        Ok(self.closed_loop_poles()?.iter().all(|p| p.norm() < 1.0))
+    }
+
     /// Transfer function in `z`: `D(z) = det(zI - A_d)`, and
     /// `N(z) = det(zI - A_d + B_d C) - D(z) + d D(z)` (the SISO determinant identity).
     /// Ill-conditioned at fast sampling (see the module docs).
@@ -405,6 +468,21 @@ impl DiscreteTf {
             Poly::constant(1.0).shift(samples),
             sample_time_s,
         )
+    }
+
+    /// Controllable canonical state-space realisation.
+    ///
+    /// # Errors
+    /// [`DesignError::Improper`] if `deg N > deg D` (non-causal).
+    pub fn to_state_space(&self) -> Result<DiscreteSs, DesignError> {
+        let ss = canonical(&self.num, &self.den)?;
+        Ok(DiscreteSs {
+            ad: ss.a,
+            bd: ss.b,
+            c: ss.c,
+            d: ss.d,
+            sample_time_s: self.sample_time_s,
+        })
     }
 
     /// Numerator polynomial in `z`.
@@ -649,5 +727,49 @@ mod tests {
         ));
         let cl = g.series(&c).unwrap().feedback_unity();
         assert_eq!(cl.den().degree(), Some(2));
+    }
+
+    /// The state-space series connection and feedback agree with polynomial arithmetic.
+    #[test]
+    fn discrete_state_space_interconnection() {
+        let t = 1e-2;
+        let plant = Tf::from_desc(&[4.0], &[1.0, 2.0, 0.0])
+            .unwrap()
+            .c2d_zoh(t)
+            .unwrap();
+        let pi = DiscreteTf::pi_forward_euler(3.0, 2.0, t).unwrap();
+        let delay = DiscreteTf::delay(1, t).unwrap();
+        let ss = pi
+            .to_state_space()
+            .unwrap()
+            .series(&delay.to_state_space().unwrap())
+            .unwrap()
+            .series(&plant)
+            .unwrap();
+        let tf = pi.series(&delay).unwrap().series(&plant.to_tf()).unwrap();
+        for w in [0.1, 1.0, 30.0, 200.0] {
+            let (a, b) = (ss.freq_response(w), tf.freq_response(w));
+            // The TF-in-z path loses digits near z = 1 (module docs); 1e-6 is its accuracy here.
+            assert!((a - b).norm() <= 1e-6 * b.norm(), "w = {w}: {a} vs {b}");
+        }
+        let mut p_ss: Vec<f64> = ss
+            .closed_loop_poles()
+            .unwrap()
+            .iter()
+            .map(|p| p.norm())
+            .collect();
+        let mut p_tf: Vec<f64> = tf
+            .closed_loop_poles()
+            .unwrap()
+            .iter()
+            .map(|p| p.norm())
+            .collect();
+        p_ss.sort_by(f64::total_cmp);
+        p_tf.sort_by(f64::total_cmp);
+        assert_eq!(p_ss.len(), p_tf.len());
+        for (a, b) in p_ss.iter().zip(&p_tf) {
+            assert_close("|pole|", *a, *b, 1e-7, 0.0);
+        }
+        assert!(ss.closed_loop_is_stable().unwrap());
     }
 }
