@@ -16,13 +16,14 @@
 //! | (9) | [`kd_critical`], [`design_position_pd`] | `K_d = (2 sqrt(K K_p) - a)/K` |
 //! | (12), (13) | [`inner_pi`] | PI poles of `K/(tau s + 1)` at `s^2 + 2 delta w_o s + w_o^2` |
 //! | (14) | [`GyroLoop`] | Routh-Hurwitz boundary `K_i,max(K_p)` of PI around `K/(s+a)` and the gyro (4) |
+//! | (14), sampled | [`SampledGyroLoop`] | the same loop with ZOH, forward-Euler PI and computational delay |
 //! | (11) | [`hunting_estimate`], [`kp_for_hunting_amplitude`], [`ki_for_hunting_period`] | stiction limit cycle of the fine PID |
 
 use nalgebra::Complex;
 
 use crate::error::{self, DesignError};
 use crate::poly::Poly;
-use crate::tf::Tf;
+use crate::tf::{DiscreteSs, DiscreteTf, Tf};
 
 /// The linear position plant (6), `G_p(s) = K / (s (s + a))`, from volts to radians.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -379,6 +380,120 @@ impl GyroLoop {
     }
 }
 
+/// The outer loop (14) as the controller really runs it: forward-Euler PI
+/// `K_p + K_i T/(z - 1)`, then `delay_samples` samples of computational delay
+/// `z^-n`, then the zero-order-hold equivalent of plant and gyro at sample time
+/// `T`. Built once per `(T, n)` and reused for any gains.
+///
+/// `NOTES.md`: at 1 kHz with the gyro's lag the stable region shrinks below (14);
+/// [`SampledGyroLoop::ki_max`] measures by how much.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledGyroLoop {
+    /// Delay and ZOH plant in series (everything after the PI).
+    after_pi: DiscreteSs,
+    sample_time_s: f64,
+    continuous: GyroLoop,
+}
+
+impl SampledGyroLoop {
+    /// Discretizes `continuous` at `sample_time_s` with `delay_samples` of delay.
+    ///
+    /// # Errors
+    /// [`DesignError::NotPositive`] for a bad sample time, [`DesignError::NotFinite`]
+    /// for non-finite loop fields.
+    pub fn new(
+        continuous: &GyroLoop,
+        sample_time_s: f64,
+        delay_samples: usize,
+    ) -> Result<Self, DesignError> {
+        let t = error::positive("sample_time_s", sample_time_s)?;
+        let plant = continuous.plant_tf()?.c2d_zoh(t)?;
+        let after_pi = DiscreteTf::delay(delay_samples, t)?
+            .to_state_space()?
+            .series(&plant)?;
+        Ok(Self {
+            after_pi,
+            sample_time_s: t,
+            continuous: *continuous,
+        })
+    }
+
+    /// Sample time `T`, s.
+    pub fn sample_time_s(&self) -> f64 {
+        self.sample_time_s
+    }
+
+    /// Delay and ZOH plant (everything after the PI) at `z = e^{j w T}`.
+    pub fn plant_freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        self.after_pi.freq_response(omega_rad_s)
+    }
+
+    /// The forward-Euler integrator per unit `K_i`, `T/(z - 1)`, at `z = e^{j w T}`.
+    pub fn integral_freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        let z = Complex::from_polar(1.0, omega_rad_s * self.sample_time_s);
+        Complex::new(self.sample_time_s, 0.0) / (z - 1.0)
+    }
+
+    /// The open loop `(K_p + K_i T/(z - 1)) z^-n P_zoh(z)` at `z = e^{j w T}`.
+    pub fn loop_freq_response(&self, kp: f64, ki: f64, omega_rad_s: f64) -> Complex<f64> {
+        (Complex::new(kp, 0.0) + self.integral_freq_response(omega_rad_s) * ki)
+            * self.plant_freq_response(omega_rad_s)
+    }
+
+    /// The open loop in state space.
+    ///
+    /// # Errors
+    /// [`DesignError::NotFinite`] for non-finite gains.
+    pub fn open_loop(&self, kp: f64, ki: f64) -> Result<DiscreteSs, DesignError> {
+        DiscreteTf::pi_forward_euler(kp, ki, self.sample_time_s)?
+            .to_state_space()?
+            .series(&self.after_pi)
+    }
+
+    /// True if the sampled closed loop has all poles strictly inside the unit
+    /// circle (eigenvalues of the closed-loop state matrix); false for non-finite gains.
+    pub fn is_stable(&self, kp: f64, ki: f64) -> bool {
+        self.open_loop(kp, ki)
+            .and_then(|l| l.closed_loop_is_stable())
+            .unwrap_or(false)
+    }
+
+    /// The sampled counterpart of (14): the `K_i` at which the sampled loop
+    /// loses stability as `K_i` grows from 0 at this `kp`, to relative 1e-10;
+    /// `None` if it is unstable already for `K_i` near 0 (1e-6 of the continuous
+    /// bound) or stays stable up to 2^40 times the continuous bound.
+    ///
+    /// Assumes, as in continuous time, that the stable `K_i` at fixed `K_p` form
+    /// one interval starting at 0; found by doubling from the continuous bound,
+    /// then bisection.
+    pub fn ki_max(&self, kp: f64) -> Option<f64> {
+        let reference = self.continuous.ki_max(kp).unwrap_or(1.0);
+        let mut lo = 1e-6 * reference;
+        if !self.is_stable(kp, lo) {
+            return None;
+        }
+        let mut hi = reference;
+        let mut doublings = 0;
+        while self.is_stable(kp, hi) {
+            lo = hi;
+            hi *= 2.0;
+            doublings += 1;
+            if doublings > 40 {
+                return None;
+            }
+        }
+        while hi - lo > 1e-10 * hi {
+            let mid = 0.5 * (lo + hi);
+            if self.is_stable(kp, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+}
+
 /// Overshoot of the slip phase, `M = exp(-pi zeta / sqrt(1 - zeta^2))`, 0 for `zeta >= 1`.
 ///
 /// # Errors
@@ -719,6 +834,50 @@ mod tests {
                 (l.freq_response(w) - g.loop_freq_response(4.0, 30.0, w)).norm()
                     < 1e-12 * l.freq_response(w).norm()
             );
+        }
+    }
+
+    /// The sampled loop's stability bound lies below (14) and converges to it
+    /// as the sample rate grows; the bound is confirmed by an independent path
+    /// (roots of the characteristic polynomial of the loop's TF in z).
+    #[test]
+    fn sampled_boundary_below_and_converging_to_eq14() {
+        let g = GyroLoop::new(3.5, 0.95, 2.0 * core::f64::consts::PI * 20.0, 0.7).unwrap();
+        for kp in [2.0, 10.0, 25.0] {
+            let cont = g.ki_max(kp).unwrap();
+            let mut last_gap = f64::INFINITY;
+            for rate_hz in [1e3, 1e4, 1e5] {
+                let s = SampledGyroLoop::new(&g, 1.0 / rate_hz, 1).unwrap();
+                let k = s.ki_max(kp).unwrap();
+                let gap = (cont - k) / cont;
+                assert!(
+                    gap > 0.0,
+                    "{rate_hz} Hz, kp {kp}: sampled {k} not below {cont}"
+                );
+                assert!(
+                    gap < last_gap,
+                    "{rate_hz} Hz, kp {kp}: gap {gap} not shrinking from {last_gap}"
+                );
+                last_gap = gap;
+            }
+            assert!(last_gap < 0.02, "kp {kp}: still {last_gap} off at 100 kHz");
+            // Independent check at 1 kHz through polynomial roots.
+            let t = 1e-3;
+            let s = SampledGyroLoop::new(&g, t, 1).unwrap();
+            let k = s.ki_max(kp).unwrap();
+            let plant = g.plant_tf().unwrap().c2d_zoh(t).unwrap().to_tf();
+            let delay = DiscreteTf::delay(1, t).unwrap();
+            let radius = |ki: f64| {
+                let pi = DiscreteTf::pi_forward_euler(kp, ki, t).unwrap();
+                let l = pi.series(&delay).unwrap().series(&plant).unwrap();
+                l.closed_loop_poles()
+                    .unwrap()
+                    .iter()
+                    .map(|p| p.norm())
+                    .fold(0.0, f64::max)
+            };
+            assert!(radius(0.99 * k) < 1.0, "kp {kp}: 0.99 ki_max not stable");
+            assert!(radius(1.01 * k) > 1.0, "kp {kp}: 1.01 ki_max not unstable");
         }
     }
 
