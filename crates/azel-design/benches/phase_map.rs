@@ -1,9 +1,11 @@
 //! Cost of the Fig. 6 phase-margin map: 200 x 200 gain pairs of the outer PI
 //! loop (14) with K = 3.5, a = 0.95, a 20 Hz gyro with damping 0.7, and the
-//! default 400-point frequency grid. Run: `cargo bench -p azel-design --bench phase_map`.
+//! default 400-point frequency grid; and the same for the loop sampled at
+//! 1 kHz with one sample of delay. Run: `cargo bench -p azel-design --bench phase_map`.
 
+use azel_design::map::sampled_phase_margin_map;
 use azel_design::map::{GainRange, MapSpec, phase_margin_map};
-use azel_design::paper::GyroLoop;
+use azel_design::paper::{GyroLoop, SampledGyroLoop};
 use criterion::Criterion;
 use std::hint::black_box;
 
@@ -25,6 +27,14 @@ fn bench(c: &mut Criterion) {
     c.bench_function("phase_map_200x200", |b| {
         b.iter(|| phase_margin_map(black_box(&g), black_box(&spec)).expect("map"))
     });
+    // The sampled map decides stability by eigenvalues per pair: much slower, so fewer samples.
+    let s = SampledGyroLoop::new(&g, 1e-3, 1).expect("valid sampled loop");
+    let mut group = c.benchmark_group("sampled");
+    group.sample_size(10);
+    group.bench_function("sampled_phase_map_200x200_1khz", |b| {
+        b.iter(|| sampled_phase_margin_map(black_box(&s), black_box(&spec)).expect("map"))
+    });
+    group.finish();
 }
 
 // A hand-written main instead of `criterion_group!`, whose generated public

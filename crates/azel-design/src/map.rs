@@ -1,6 +1,8 @@
 //! The phase-margin map of the paper's Fig. 6: the phase margin of the outer
 //! PI loop (14) over a grid of `(K_p, K_i)`, with the unstable region marked and
-//! the stability boundary `K_i,max(K_p)` of eq. (14) sampled along `K_p`.
+//! the stability boundary `K_i,max(K_p)` of eq. (14) sampled along `K_p`
+//! ([`phase_margin_map`]); the same for the sampled loop with ZOH,
+//! forward-Euler PI and computational delay ([`sampled_phase_margin_map`]).
 //!
 //! Definitions are those of [`crate::margins`]: at every gain crossover
 //! `|L(j w_c)| = 1` of `L = (K_p + K_i/(j w)) P(j w)` the phase margin is
@@ -20,7 +22,7 @@ use nalgebra::Complex;
 
 use crate::error::{self, DesignError};
 use crate::margins::FreqGrid;
-use crate::paper::GyroLoop;
+use crate::paper::{GyroLoop, SampledGyroLoop};
 
 /// A linearly spaced range of gains.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -156,15 +158,20 @@ fn illinois(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
     (a * fb - b * fa) / (fb - fa)
 }
 
-/// Phase-margin map of PI `K_p + K_i/s` around any fixed plant `P(j w)`, with
-/// closed-loop stability decided by `is_stable(kp, ki)` (the margin alone cannot
-/// tell). `boundary` is left empty.
+/// Phase-margin map of a PI `K_p + K_i q(w)` around any fixed plant `P(j w)`:
+/// `q(w) = 1/(j w)` for a continuous PI, `T/(e^{j w T} - 1)` for a forward-Euler
+/// one. Closed-loop stability is decided by `is_stable(kp, ki)` (the margin
+/// alone cannot tell). `boundary` is left empty.
+///
+/// `|L|^2 = |P|^2 (K_p^2 + 2 K_p K_i Re q + K_i^2 |q|^2)`, with `|P|^2`, `Re q`
+/// and `|q|^2` precomputed on the grid.
 ///
 /// # Errors
 /// [`DesignError::BadRange`] / [`DesignError::TooFewPoints`] / [`DesignError::NotFinite`]
 /// naming `kp` or `ki` for a bad range.
 pub fn pi_phase_margin_map(
     plant: impl Fn(f64) -> Complex<f64>,
+    integral: impl Fn(f64) -> Complex<f64>,
     is_stable: impl Fn(f64, f64) -> bool,
     spec: &MapSpec,
 ) -> Result<PhaseMap, DesignError> {
@@ -172,7 +179,9 @@ pub fn pi_phase_margin_map(
     let ki = spec.ki.validated("ki")?;
     let w = spec.freq.omegas();
     let p2: Vec<f64> = w.iter().map(|&x| plant(x).norm_sqr()).collect();
-    let inv_w2: Vec<f64> = w.iter().map(|&x| 1.0 / (x * x)).collect();
+    let q: Vec<Complex<f64>> = w.iter().map(|&x| integral(x)).collect();
+    let re_q: Vec<f64> = q.iter().map(|v| v.re).collect();
+    let q2: Vec<f64> = q.iter().map(|v| v.norm_sqr()).collect();
     let mut pm = vec![f64::NAN; kp.len() * ki.len()];
     let mut stable = vec![false; kp.len() * ki.len()];
     for (r, &ki_v) in ki.iter().enumerate() {
@@ -184,17 +193,20 @@ pub fn pi_phase_margin_map(
             let idx = r * kp.len() + c;
             stable[idx] = true;
             let kp2 = kp_v * kp_v;
+            let cross = 2.0 * kp_v * ki_v;
+            let above_at = |k: usize| p2[k] * (kp2 + cross * re_q[k] + ki2 * q2[k]) > 1.0;
             let mut worst = f64::INFINITY;
-            let mut prev_above = p2[0] * (kp2 + ki2 * inv_w2[0]) > 1.0;
+            let mut prev_above = above_at(0);
             for k in 1..w.len() {
-                let above = p2[k] * (kp2 + ki2 * inv_w2[k]) > 1.0;
+                let above = above_at(k);
                 if above != prev_above {
+                    let controller = |om: f64| Complex::new(kp_v, 0.0) + integral(om) * ki_v;
                     let log_gain = |x: f64| {
                         let om = x.exp();
-                        (plant(om).norm_sqr() * (kp2 + ki2 / (om * om))).ln()
+                        (plant(om) * controller(om)).norm_sqr().ln()
                     };
                     let wc = illinois(log_gain, w[k - 1].ln(), w[k].ln()).exp();
-                    let l = Complex::new(kp_v, -ki_v / wc) * plant(wc);
+                    let l = controller(wc) * plant(wc);
                     worst = worst.min((-l).arg().to_degrees());
                 }
                 prev_above = above;
@@ -218,6 +230,7 @@ pub fn pi_phase_margin_map(
 pub fn phase_margin_map(gyro_loop: &GyroLoop, spec: &MapSpec) -> Result<PhaseMap, DesignError> {
     let mut map = pi_phase_margin_map(
         |w| gyro_loop.plant_freq_response(w),
+        |w| Complex::new(0.0, -1.0 / w),
         |kp, ki| gyro_loop.is_stable(kp, ki),
         spec,
     )?;
@@ -227,6 +240,46 @@ pub fn phase_margin_map(gyro_loop: &GyroLoop, spec: &MapSpec) -> Result<PhaseMap
         .map(|&kp| BoundaryPoint {
             kp,
             ki_max: gyro_loop.ki_max(kp),
+        })
+        .collect();
+    Ok(map)
+}
+
+/// The map for the sampled loop [`SampledGyroLoop`] (ZOH plant and gyro,
+/// forward-Euler PI, computational delay), with the sampled stability bound
+/// [`SampledGyroLoop::ki_max`] as its boundary.
+///
+/// The frequency grid is cut at 0.9999 of the Nyquist frequency `pi/T` (same
+/// number of points). Stability is decided per gain pair from the closed-loop
+/// eigenvalues, so this map costs far more than [`phase_margin_map`] (of the
+/// order of 10 us per pair); it is a check of a design, not an inner loop.
+///
+/// # Errors
+/// As [`pi_phase_margin_map`], and [`DesignError::BadRange`] naming `omega` if the
+/// grid starts above the Nyquist frequency.
+pub fn sampled_phase_margin_map(
+    sampled: &SampledGyroLoop,
+    spec: &MapSpec,
+) -> Result<PhaseMap, DesignError> {
+    let nyquist = 0.9999 * core::f64::consts::PI / sampled.sample_time_s();
+    let freq = FreqGrid::log(
+        spec.freq.omega_min_rad_s(),
+        spec.freq.omega_max_rad_s().min(nyquist),
+        spec.freq.points(),
+    )?;
+    let spec = MapSpec { freq, ..*spec };
+    let mut map = pi_phase_margin_map(
+        |w| sampled.plant_freq_response(w),
+        |w| sampled.integral_freq_response(w),
+        |kp, ki| sampled.is_stable(kp, ki),
+        &spec,
+    )?;
+    map.boundary = map
+        .kp
+        .iter()
+        .map(|&kp| BoundaryPoint {
+            kp,
+            ki_max: sampled.ki_max(kp),
         })
         .collect();
     Ok(map)
@@ -308,6 +361,54 @@ mod tests {
             map.at(1, 1)
         );
         assert!(map.at(1, 0) > map.at(1, 1));
+    }
+
+    #[test]
+    fn sampled_points_agree_with_direct_margins() {
+        let g = realistic();
+        let t = 1e-3;
+        let s = SampledGyroLoop::new(&g, t, 1).unwrap();
+        let spec = MapSpec::new(
+            GainRange {
+                min: 0.5,
+                max: 40.0,
+                count: 6,
+            },
+            GainRange {
+                min: 1.0,
+                max: 1200.0,
+                count: 6,
+            },
+        )
+        .unwrap();
+        let map = sampled_phase_margin_map(&s, &spec).unwrap();
+        let cont = phase_margin_map(&g, &spec).unwrap();
+        let grid = FreqGrid::up_to_nyquist(1e-3, t, 4000).unwrap();
+        let mut checked = 0;
+        for (i_kp, &kp) in map.kp.iter().enumerate() {
+            for (i_ki, &ki) in map.ki.iter().enumerate() {
+                let v = map.at(i_kp, i_ki);
+                assert_eq!(s.is_stable(kp, ki), !v.is_nan());
+                if v.is_nan() {
+                    continue;
+                }
+                let m = margins(|w| s.loop_freq_response(kp, ki, w), &grid);
+                assert_close("sampled PM", v, m.phase_margin_deg(), 1e-6, 0.0);
+                // Sampling and the delay only cost phase.
+                assert!(
+                    v < cont.at(i_kp, i_ki),
+                    "({kp}, {ki}): {v} vs {}",
+                    cont.at(i_kp, i_ki)
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 5, "only {checked} stable points");
+        for (b, c) in map.boundary.iter().zip(&cont.boundary) {
+            if let (Some(bs), Some(bc)) = (b.ki_max, c.ki_max) {
+                assert!(bs < bc);
+            }
+        }
     }
 
     #[test]
