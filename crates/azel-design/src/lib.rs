@@ -19,8 +19,11 @@
 //! Accuracy and cost, each shown by a test or bench: roots have relative
 //! backward error below [`poly::ROOT_BACKWARD_TOL`] (checked on every call);
 //! margins of textbook loops match closed forms to 1e-9 relative
-//! (`margins::tests`); a 200 x 200 map takes about 18 ms in release on a
-//! shared 2-core machine (`benches/phase_map.rs`).
+//! (`margins::tests`); the boundary (14) agrees with the characteristic
+//! polynomial's roots at +-1 % (`paper::tests`); a 200 x 200 continuous map takes
+//! 18-24 ms in release on a shared 2-core machine, the sampled (1 kHz) map about
+//! 0.23 s (`benches/phase_map.rs`). `examples/sampled_boundary.rs` prints how
+//! far sampling at 1, 10 and 100 kHz pulls the stable `K_i` below (14).
 //!
 //! # Example
 //!
