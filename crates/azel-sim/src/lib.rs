@@ -1,5 +1,6 @@
 //! Closed-loop simulation of an azimuth/elevation platform (work in progress).
 
+pub mod closed_loop;
 pub mod error;
 pub mod integrator;
 pub mod metrics;

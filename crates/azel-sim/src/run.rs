@@ -26,21 +26,20 @@ pub struct RunOutput {
     pub summary: Summary,
 }
 
-/// The sensor readings at one sample instant (SI; index 0 azimuth, 1 elevation).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measurements {
-    /// Encoder angles, rad.
-    pub encoder_rad: [f64; 2],
-    /// Tachometer rates, rad/s.
-    pub tach_rad_s: [f64; 2],
-    /// Gyro rates, rad/s.
-    pub gyro_rad_s: [f64; 2],
-}
+/// The sensor readings at one sample instant (SI; index 0 azimuth, 1 elevation):
+/// the controller crate's own type, so a controller takes them as they are.
+pub type Measurements = azel_control::Measurements<f64>;
 
 /// Whatever decides the amplifier commands at each sample.
 pub trait CommandSource {
     /// The commands for the sample at `t`, given the measurements there, V.
     fn command(&mut self, t_s: f64, measurements: &Measurements) -> [f64; 2];
+
+    /// The setpoints at `t` (rad in position mode, rad/s in inertial mode; NaN
+    /// when there is none), for the trace.
+    fn setpoint(&self, _t_s: f64) -> [f64; 2] {
+        [f64::NAN; 2]
+    }
 }
 
 impl CommandSource for OpenLoop {
@@ -50,8 +49,10 @@ impl CommandSource for OpenLoop {
 }
 
 /// Trace columns, SI units in the names.
-pub const TRACE_COLUMNS: [&str; 19] = [
+pub const TRACE_COLUMNS: [&str; 21] = [
     "t_s",
+    "az_ref",
+    "el_ref",
     "az_cmd_v",
     "el_cmd_v",
     "az_rad",
@@ -124,14 +125,26 @@ pub fn simulate_with(
         let meas = measure(scenario, &it);
         command = source.command(t, &meas);
         if k % decimation == 0 {
-            record(&mut trace, &it, &meas, command);
+            record(&mut trace, &it, &meas, command, source.setpoint(t));
         }
         it.advance(command, t, steps)?;
     }
     let meas = measure(scenario, &it);
-    record(&mut trace, &it, &meas, command);
+    record(
+        &mut trace,
+        &it,
+        &meas,
+        command,
+        source.setpoint(it.time_s()),
+    );
     let numerics = it.stats();
-    let metrics = metrics::open_loop(&trace, period * decimation as f64);
+    let row_period = period * decimation as f64;
+    let mut metrics = metrics::open_loop(&trace, row_period);
+    let mut specs = Vec::new();
+    if let Some(control) = &scenario.control {
+        metrics::closed_loop(&trace, control, &mut metrics, &mut specs);
+    }
+    let pass = specs.iter().all(|s: &crate::SpecVerdict| s.pass);
     let summary = Summary {
         scenario: scenario.name.clone(),
         azel_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -140,22 +153,34 @@ pub fn simulate_with(
         step_s: sim.step_s,
         friction_model: scenario.plant.friction_model.name().to_string(),
         metrics,
-        specs: Vec::new(),
-        pass: true,
+        specs,
+        pass,
         numerics,
         wall_time_s: start.elapsed().as_secs_f64(),
     };
     Ok(RunOutput { trace, summary })
 }
 
-/// Runs a validated scenario (its open-loop commands; zero commands without any).
+/// Runs a validated scenario: its controller when it has a `[control]` table,
+/// else its open-loop commands (zero without any).
 pub fn simulate(scenario: &Scenario) -> Result<RunOutput, SimError> {
+    if let Some(control) = &scenario.control {
+        let config = crate::closed_loop::platform_config(scenario, control)?;
+        let mut source = crate::closed_loop::ClosedLoop::new(config, control.clone())?;
+        return simulate_with(scenario, &mut source);
+    }
     let mut source = scenario.open_loop.clone().unwrap_or_default();
     simulate_with(scenario, &mut source)
 }
 
 /// Appends the current state as one trace row.
-fn record(trace: &mut Trace, it: &Integrator, meas: &Measurements, command: [f64; 2]) {
+fn record(
+    trace: &mut Trace,
+    it: &Integrator,
+    meas: &Measurements,
+    command: [f64; 2],
+    reference: [f64; 2],
+) {
     let y = it.state();
     let model = it.model();
     let drive = model.drive_torque_nm(command);
@@ -172,6 +197,8 @@ fn record(trace: &mut Trace, it: &Integrator, meas: &Measurements, command: [f64
     let z = |i: usize| if lugre { y[Z + i] } else { 0.0 };
     trace.push(&[
         it.time_s(),
+        reference[0],
+        reference[1],
         command[0],
         command[1],
         y[Q],

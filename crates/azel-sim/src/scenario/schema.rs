@@ -58,6 +58,9 @@ pub struct Scenario {
     /// Prescribed commands (open loop); exactly one of `open_loop` and `control`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub open_loop: Option<OpenLoop>,
+    /// The controller (closed loop); exactly one of `open_loop` and `control`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<super::control::ControlConfig>,
 }
 
 /// The platform's state at `t = 0` (the LuGre bristles start relaxed, `z = 0`).

@@ -1,0 +1,112 @@
+//! The controller in the loop: `azel-control`'s [`PlatformController`] (f64) as the
+//! command source of the sample loop, fed the sampled sensors and the setpoints.
+
+use azel_control::{InertialLaw, PlatformConfig, PlatformController, Setpoint};
+
+use crate::SimError;
+use crate::run::{CommandSource, Measurements};
+use crate::scenario::{ControlConfig, ControlMode, DesignChoice, InertialLawChoice, Scenario};
+
+/// The platform controller with its setpoint schedule.
+#[derive(Debug, Clone)]
+pub struct ClosedLoop {
+    controller: PlatformController<f64>,
+    control: ControlConfig,
+}
+
+impl ClosedLoop {
+    /// The closed loop of a scenario with the given controller configuration.
+    pub fn new(config: PlatformConfig<f64>, control: ControlConfig) -> Result<Self, SimError> {
+        let controller = PlatformController::new(config).map_err(|e| SimError::Invalid {
+            field: format!("control.gains ({e})"),
+            value: String::new(),
+            allowed: "gains accepted by the controller".into(),
+        })?;
+        Ok(ClosedLoop {
+            controller,
+            control,
+        })
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &PlatformController<f64> {
+        &self.controller
+    }
+}
+
+impl CommandSource for ClosedLoop {
+    #[inline]
+    fn command(&mut self, t_s: f64, measurements: &Measurements) -> [f64; 2] {
+        let sp = self.setpoint(t_s);
+        let sp = match self.control.mode {
+            ControlMode::Position => Setpoint::Position(sp),
+            ControlMode::Inertial => Setpoint::InertialRate(sp),
+        };
+        self.controller.step(measurements, &sp)
+    }
+
+    fn setpoint(&self, t_s: f64) -> [f64; 2] {
+        match self.control.mode {
+            ControlMode::Position => [
+                self.control.position.azimuth.at(t_s),
+                self.control.position.elevation.at(t_s),
+            ],
+            ControlMode::Inertial => [
+                self.control.inertial.azimuth.at(t_s),
+                self.control.inertial.elevation.at(t_s),
+            ],
+        }
+    }
+}
+
+/// The controller configuration a scenario asks for: designed from the plant by
+/// the paper's formulas, or given explicitly; with the chosen inertial law.
+pub fn platform_config(
+    scenario: &Scenario,
+    control: &ControlConfig,
+) -> Result<PlatformConfig<f64>, SimError> {
+    let mut cfg = match control.design {
+        DesignChoice::Explicit => control.gains.ok_or_else(|| SimError::Invalid {
+            field: "control.gains".into(),
+            value: "(missing)".into(),
+            allowed: "a [control.gains] table when design = \"explicit\"".into(),
+        })?,
+        DesignChoice::Paper => paper_config(scenario, control)?,
+    };
+    cfg.sample_time_s = scenario.simulation.sample_period_s();
+    cfg.limit_v = [
+        scenario.plant.azimuth.drive.amplifier_limit_v,
+        scenario.plant.elevation.drive.amplifier_limit_v,
+    ];
+    if control.design == DesignChoice::Explicit {
+        // The law follows `control.law`; explicit gains must carry that law.
+        let matches = matches!(
+            (control.law, &cfg.inertial),
+            (InertialLawChoice::Cascade, InertialLaw::Cascade(_))
+                | (
+                    InertialLawChoice::FrictionCompensation,
+                    InertialLaw::FrictionCompensation(_)
+                )
+        );
+        if !matches {
+            return Err(SimError::Invalid {
+                field: "control.gains.inertial".into(),
+                value: "(a different law)".into(),
+                allowed: format!("gains of the law control.law = {:?}", control.law),
+            });
+        }
+    }
+    Ok(cfg)
+}
+
+// PAPER-CONFIG
+fn paper_config(
+    _scenario: &Scenario,
+    _control: &ControlConfig,
+) -> Result<PlatformConfig<f64>, SimError> {
+    Err(SimError::Invalid {
+        field: "control.design".into(),
+        value: "paper".into(),
+        allowed: "explicit (the paper design lands with azel-design::design)".into(),
+    })
+}
