@@ -1,5 +1,25 @@
-//! Scenarios: the schema ([`schema`]), and the built-in scenario files.
+//! Scenarios: the schema ([`schema`]), loading files with defaults and messages that
+//! point into the user's file ([`load`]), semantic checks ([`validate`]) and the
+//! built-in scenario files ([`builtin`]).
+//!
+//! ```
+//! let s = azel_sim::scenario::load_str(
+//!     "name = \"quick\"\nduration_s = 1.0\n[plant]\nfriction_model = \"lugre\"\n",
+//!     "quick.toml",
+//! )
+//! .unwrap();
+//! // Everything not written keeps its default.
+//! assert_eq!(s.plant.azimuth.drive.gear_ratio, 108.0);
+//! ```
 
+pub mod builtin;
+pub mod error;
+pub mod load;
 pub mod schema;
+pub mod validate;
 
+pub use builtin::{BuiltinScenario, builtin, builtins};
+pub use error::{InputError, InputErrorKind, Location, ScenarioError};
+pub use load::{defaults_table, load_file, load_str};
 pub use schema::{CommandProfile, InitialState, OpenLoop, Scenario, SimulationSettings};
+pub use validate::FieldError;

@@ -1,0 +1,88 @@
+//! The scenario files of `scenarios/` at the repository root, built into the
+//! library (and so the `azel` binary), so they run with no files at hand.
+
+/// One built-in scenario: its file, embedded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BuiltinScenario {
+    /// The name used on the command line (equal to the file's `name`).
+    pub name: &'static str,
+    /// One line saying what it shows.
+    pub description: &'static str,
+    /// The file's path in the repository, e.g. `scenarios/open-loop-static.toml`.
+    pub path: &'static str,
+    /// The file's text, as written.
+    pub text: &'static str,
+}
+
+impl BuiltinScenario {
+    /// The origin used in error messages, `builtin:<name>`.
+    pub fn origin(&self) -> String {
+        format!("builtin:{}", self.name)
+    }
+
+    /// Loads and validates the scenario.
+    pub fn load(&self) -> Result<super::Scenario, super::ScenarioError> {
+        super::load_str(self.text, &self.origin())
+    }
+}
+
+macro_rules! builtin {
+    ($name:literal, $description:literal) => {
+        BuiltinScenario {
+            name: $name,
+            description: $description,
+            path: concat!("scenarios/", $name, ".toml"),
+            text: include_str!(concat!("../../../../scenarios/", $name, ".toml")),
+        }
+    };
+}
+
+static BUILTINS: &[BuiltinScenario] = &[
+    builtin!(
+        "open-loop-static",
+        "Identification run: azimuth voltage staircase, elevation sine, static friction"
+    ),
+    builtin!(
+        "open-loop-lugre",
+        "The same identification run with LuGre friction (presliding, Stribeck drop)"
+    ),
+    builtin!(
+        "coasting-frictionless",
+        "No friction, no command: the axes coast (energy and coupling check)"
+    ),
+];
+
+/// All built-in scenarios, in the order `azel scenarios` lists them.
+pub fn builtins() -> &'static [BuiltinScenario] {
+    BUILTINS
+}
+
+/// The built-in scenario called `name`.
+pub fn builtin(name: &str) -> Option<&'static BuiltinScenario> {
+    BUILTINS.iter().find(|b| b.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_parses_validates_and_matches_its_entry() {
+        assert!(!builtins().is_empty());
+        for b in builtins() {
+            let s = b.load().unwrap_or_else(|e| panic!("{}: {e}", b.name));
+            assert_eq!(s.name, b.name, "{}: file name vs entry", b.path);
+            assert!(!s.description.is_empty(), "{}: no description", b.path);
+            assert!(!b.description.contains('\n'));
+        }
+    }
+
+    #[test]
+    fn lookup_by_name() {
+        assert_eq!(
+            builtin("coasting-frictionless").map(|b| b.path),
+            Some("scenarios/coasting-frictionless.toml")
+        );
+        assert!(builtin("nope").is_none());
+    }
+}
