@@ -1,2 +1,143 @@
-//! The `azel` command-line tool (work in progress).
-fn main() {}
+//! The `azel` command-line tool: runs scenarios and lists the built-in ones.
+//!
+//! Thin by design: loading and validation are `azel_sim::scenario`, the run is
+//! `azel_sim::simulate`; this crate parses arguments, writes the output folder,
+//! prints a short summary and maps outcomes to exit codes ([`exit_code`], the one
+//! place they are decided):
+//!
+//! | code | meaning |
+//! |---|---|
+//! | 0 | ran (and, with `--check`, every spec passed) |
+//! | 1 | a spec failed (with `--check`) |
+//! | 2 | bad usage or bad input (scenario file, output folder) |
+//! | 3 | the simulation diverged |
+
+mod commands;
+
+use std::process::ExitCode;
+
+use clap::{CommandFactory, Parser, Subcommand};
+
+/// Simulate and report on inertially stabilized azimuth/elevation platforms.
+#[derive(Debug, Parser)]
+#[command(name = "azel", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a scenario: write DIR/summary.json and DIR/trace.csv, print a summary.
+    Run {
+        /// A scenario file (TOML), or the name of a built-in scenario (`azel scenarios`).
+        scenario: String,
+        /// Output folder [default: results/NAME, NAME being the scenario's name].
+        #[arg(long, value_name = "DIR")]
+        out: Option<std::path::PathBuf>,
+        /// Exit with status 1 if any spec fails.
+        #[arg(long)]
+        check: bool,
+    },
+    /// List the built-in scenarios, or print one to copy and edit.
+    Scenarios {
+        #[command(subcommand)]
+        action: Option<ScenariosAction>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum ScenariosAction {
+    /// Print a built-in scenario (or a scenario file) as TOML.
+    Show {
+        /// A built-in scenario's name, or a scenario file.
+        name: String,
+        /// Print the fully resolved scenario, every default filled in.
+        #[arg(long)]
+        resolved: bool,
+    },
+}
+
+/// How a command that ran to its end finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Status {
+    /// Everything asked for was done (and checked specs passed).
+    Ok,
+    /// `--check` was given and a spec failed.
+    SpecFailed,
+}
+
+/// Why a command stopped; the message is printed after `error: `.
+#[derive(Debug)]
+pub(crate) enum Failure {
+    /// Bad input: a scenario that does not load, an unknown name, an output folder
+    /// that cannot be written, a scenario the simulator refuses.
+    BadInput(String),
+    /// The simulation diverged (the message has the time and the state).
+    Diverged(String),
+}
+
+/// The one place outcomes become exit codes (DESIGN.md: 0 ok, 1 a spec failed,
+/// 2 bad usage or input, 3 diverged).
+fn exit_code(outcome: &Result<Status, Failure>) -> u8 {
+    match outcome {
+        Ok(Status::Ok) => 0,
+        Ok(Status::SpecFailed) => 1,
+        Err(Failure::BadInput(_)) => 2,
+        Err(Failure::Diverged(_)) => 3,
+    }
+}
+
+/// Exit code for clap's own exits: 0 for `--help` and `--version`, 2 for usage errors.
+fn usage_exit_code(e: &clap::Error) -> u8 {
+    if e.use_stderr() { 2 } else { 0 }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Printing can only fail on a closed stream; the exit code still tells.
+            let _ = e.print();
+            return ExitCode::from(usage_exit_code(&e));
+        }
+    };
+    let outcome = match cli.command {
+        None => {
+            // No subcommand: help on stdout, success (nothing was asked for).
+            let _ = Cli::command().print_help();
+            Ok(Status::Ok)
+        }
+        Some(Command::Run {
+            scenario,
+            out,
+            check,
+        }) => commands::run(&scenario, out.as_deref(), check),
+        Some(Command::Scenarios { action: None }) => commands::list(),
+        Some(Command::Scenarios {
+            action: Some(ScenariosAction::Show { name, resolved }),
+        }) => commands::show(&name, resolved),
+    };
+    if let Err(Failure::BadInput(msg) | Failure::Diverged(msg)) = &outcome {
+        eprintln!("error: {msg}");
+    }
+    ExitCode::from(exit_code(&outcome))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exit_codes_follow_design_md() {
+        assert_eq!(exit_code(&Ok(Status::Ok)), 0);
+        assert_eq!(exit_code(&Ok(Status::SpecFailed)), 1);
+        assert_eq!(exit_code(&Err(Failure::BadInput(String::new()))), 2);
+        assert_eq!(exit_code(&Err(Failure::Diverged(String::new()))), 3);
+    }
+
+    #[test]
+    fn cli_is_well_formed() {
+        Cli::command().debug_assert();
+    }
+}

@@ -75,6 +75,15 @@ pub fn load_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
     Ok(scenario)
 }
 
+impl Scenario {
+    /// The scenario as TOML with every field written out (what
+    /// `azel scenarios show NAME --resolved` prints); [`load_str`] of the text gives
+    /// the same scenario back.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string_pretty(self)
+    }
+}
+
 /// The defaults a user file is merged onto, as a TOML table: `plant`, `sensors`,
 /// `base_motion` (`kind = "none"`), `initial` and `simulation`.
 pub fn defaults_table() -> toml::Table {

@@ -1,6 +1,6 @@
 //! Scenarios: the schema ([`schema`]), loading files with defaults and messages that
 //! point into the user's file ([`load`]), semantic checks ([`validate`]) and the
-//! built-in scenario files ([`builtin`]).
+//! built-in scenario files ([`mod@builtin`]).
 //!
 //! ```
 //! let s = azel_sim::scenario::load_str(

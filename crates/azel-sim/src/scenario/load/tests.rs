@@ -430,3 +430,24 @@ fn nearest_names() {
     assert_eq!(nearest("zzz", &names), None);
     assert_eq!(edit_distance("kitten", "sitting"), 3);
 }
+
+#[test]
+fn resolved_toml_round_trips() {
+    let mut scenarios: Vec<Scenario> = crate::scenario::builtins()
+        .iter()
+        .map(|b| b.load().unwrap())
+        .collect();
+    let mut s = ok(
+        "[base_motion]\nkind = \"sinusoids\"\nkinematics = \"euler-zyx\"\n\
+                    roll = [{ amplitude_rad = 0.1, frequency_rad_s = 0.5 }]\n\
+                    [open_loop.elevation]\nkind = \"step\"\ninitial_v = 0\nfinal_v = -1.5\ntime_s = 0.2\n",
+    );
+    s.simulation.step_s = 1.0 / 3000.0;
+    scenarios.push(s);
+    scenarios.push(ok("[base_motion]\nkind = \"paper-eq15\"\n"));
+    for s in scenarios {
+        let text = s.to_toml().unwrap();
+        let back = load_str(&text, "resolved.toml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(back, s, "{text}");
+    }
+}

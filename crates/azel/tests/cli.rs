@@ -1,0 +1,247 @@
+//! The `azel` command line as users and scripts see it: commands, output files and
+//! exit codes (DESIGN.md contract: 0 ok, 1 a spec failed, 2 bad usage or input,
+//! 3 diverged). One test binary with a small harness, after ripgrep's `tests/`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use azel_sim::scenario::{builtin, builtins, load_str};
+
+/// A temporary folder to work in (deleted on drop).
+struct Dir {
+    tmp: tempfile::TempDir,
+}
+
+impl Dir {
+    fn new() -> Self {
+        Dir {
+            tmp: tempfile::tempdir().expect("a temporary folder"),
+        }
+    }
+
+    fn path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    /// Writes `text` to `name` in the folder and returns its path.
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let p = self.path().join(name);
+        std::fs::write(&p, text).expect("write a test file");
+        p
+    }
+
+    /// `azel ARGS` run in this folder.
+    fn azel(&self, args: &[&str]) -> Run {
+        let out = Command::new(env!("CARGO_BIN_EXE_azel"))
+            .args(args)
+            .current_dir(self.path())
+            .output()
+            .expect("run azel");
+        Run {
+            args: args.join(" "),
+            code: out.status.code(),
+            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        }
+    }
+}
+
+/// What one invocation did.
+struct Run {
+    args: String,
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+impl Run {
+    /// Asserts the exit code, printing everything on failure.
+    fn code(&self, want: i32) -> &Self {
+        assert_eq!(
+            self.code,
+            Some(want),
+            "azel {}\n--- stdout\n{}\n--- stderr\n{}",
+            self.args,
+            self.stdout,
+            self.stderr
+        );
+        self
+    }
+
+    fn stderr_has(&self, fragment: &str) -> &Self {
+        assert!(
+            self.stderr.contains(fragment),
+            "azel {}: {fragment:?} not in stderr:\n{}",
+            self.args,
+            self.stderr
+        );
+        self
+    }
+}
+
+#[test]
+fn scenarios_lists_every_builtin() {
+    let d = Dir::new();
+    let r = d.azel(&["scenarios"]);
+    r.code(0);
+    for b in builtins() {
+        assert!(r.stdout.contains(b.name), "{}", r.stdout);
+        assert!(r.stdout.contains(b.description), "{}", r.stdout);
+    }
+}
+
+#[test]
+fn scenarios_show_prints_the_file_as_written() {
+    let d = Dir::new();
+    for b in builtins() {
+        let r = d.azel(&["scenarios", "show", b.name]);
+        r.code(0);
+        assert_eq!(r.stdout, b.text);
+        // What a user copies loads to the same scenario.
+        assert_eq!(
+            load_str(&r.stdout, "shown.toml").unwrap(),
+            b.load().unwrap()
+        );
+    }
+}
+
+#[test]
+fn scenarios_show_resolved_round_trips() {
+    let d = Dir::new();
+    for b in builtins() {
+        let r = d.azel(&["scenarios", "show", b.name, "--resolved"]);
+        r.code(0);
+        assert!(r.stdout.contains("[plant.inertia]"), "{}", r.stdout);
+        assert!(r.stdout.contains("[simulation]"), "{}", r.stdout);
+        assert_eq!(
+            load_str(&r.stdout, "resolved.toml").unwrap_or_else(|e| panic!("{e}")),
+            b.load().unwrap()
+        );
+    }
+}
+
+#[test]
+fn scenarios_show_accepts_a_file() {
+    let d = Dir::new();
+    d.write("mine.toml", "name = \"mine\"\nduration_s = 2.0\n");
+    let r = d.azel(&["scenarios", "show", "mine.toml", "--resolved"]);
+    r.code(0);
+    assert!(r.stdout.contains("gear_ratio = 108.0"), "{}", r.stdout);
+}
+
+#[test]
+fn bad_scenario_file_exits_2_naming_file_line_field_value_and_range() {
+    let d = Dir::new();
+    d.write(
+        "bad.toml",
+        "name = \"bad\"\nduration_s = 1.0\n[plant.elevation.drive]\ngear_ratio = -202\n",
+    );
+    d.azel(&["run", "bad.toml"])
+        .code(2)
+        .stderr_has("error: bad.toml:4:14: plant.elevation.drive.gear_ratio = -202")
+        .stderr_has("expected a finite number > 0");
+    // No output folder for a scenario that did not load.
+    assert!(!d.path().join("results").exists());
+}
+
+#[test]
+fn unknown_field_exits_2_with_a_suggestion() {
+    let d = Dir::new();
+    d.write("typo.toml", "name = \"typo\"\nduration = 1.0\n");
+    d.azel(&["run", "typo.toml"])
+        .code(2)
+        .stderr_has("typo.toml:2:1: duration: unknown field")
+        .stderr_has("did you mean `duration_s`?");
+}
+
+#[test]
+fn missing_file_exits_2_naming_the_path() {
+    let d = Dir::new();
+    d.azel(&["run", "no/such/scenario.toml"])
+        .code(2)
+        .stderr_has("no/such/scenario.toml: cannot read the scenario file");
+    d.azel(&["run", "no-such-builtin"])
+        .code(2)
+        .stderr_has("`no-such-builtin` is neither a scenario file nor a built-in")
+        .stderr_has("coasting-frictionless");
+    d.azel(&["scenarios", "show", "no-such-builtin"]).code(2);
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    let d = Dir::new();
+    d.azel(&["frobnicate"]).code(2).stderr_has("frobnicate");
+    d.azel(&["run"]).code(2).stderr_has("SCENARIO");
+    d.azel(&["run", "coasting-frictionless", "--bogus"]).code(2);
+    d.azel(&["scenarios", "show"]).code(2);
+}
+
+#[test]
+fn no_subcommand_prints_help() {
+    let d = Dir::new();
+    let r = d.azel(&[]);
+    r.code(0);
+    assert!(r.stdout.contains("Usage"), "{}", r.stdout);
+    assert!(r.stdout.contains("scenarios"), "{}", r.stdout);
+    d.azel(&["--help"]).code(0);
+    d.azel(&["--version"]).code(0);
+}
+
+#[test]
+fn unwritable_output_folder_exits_2_naming_it() {
+    let d = Dir::new();
+    // A file where the folder should be.
+    d.write("taken", "");
+    d.azel(&["run", "coasting-frictionless", "--out", "taken/sub"])
+        .code(2)
+        .stderr_has("taken/sub: cannot create the output folder");
+}
+
+#[test]
+#[ignore = "needs the simulator (lead)"]
+fn run_builtin_writes_summary_and_trace() {
+    let d = Dir::new();
+    let r = d.azel(&["run", "coasting-frictionless", "--out", "out"]);
+    r.code(0);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(d.path().join("out/summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    assert_eq!(summary["scenario"], "coasting-frictionless");
+    assert_eq!(summary["duration_s"], 20.0);
+    assert!(summary["metrics"].is_object());
+    assert!(summary["specs"].is_array());
+    let _: azel_sim::Summary =
+        serde_json::from_value(summary).expect("summary.json has the Summary fields");
+    let trace = std::fs::read_to_string(d.path().join("out/trace.csv")).expect("trace.csv");
+    let header = trace.lines().next().expect("a header row");
+    assert!(header.split(',').any(|c| c == "t_s"), "{header}");
+    assert!(trace.lines().count() > 1, "no data rows");
+    assert!(r.stdout.contains("coasting-frictionless"), "{}", r.stdout);
+}
+
+#[test]
+#[ignore = "needs the simulator (lead)"]
+fn run_defaults_to_results_named_after_the_scenario() {
+    let d = Dir::new();
+    d.write(
+        "mine.toml",
+        &builtin("coasting-frictionless")
+            .unwrap()
+            .text
+            .replace("name = \"coasting-frictionless\"", "name = \"mine\"")
+            .replace("duration_s = 20.0", "duration_s = 1.0"),
+    );
+    d.azel(&["run", "mine.toml"]).code(0);
+    assert!(d.path().join("results/mine/summary.json").is_file());
+    assert!(d.path().join("results/mine/trace.csv").is_file());
+}
+
+#[test]
+#[ignore = "needs the simulator (lead)"]
+fn run_check_passes_without_specs() {
+    // Open-loop scenarios carry no specs: `--check` passes (exit 0).
+    let d = Dir::new();
+    d.azel(&["run", "open-loop-static", "--out", "o", "--check"])
+        .code(0);
+}
