@@ -8,6 +8,6 @@ pub mod trace;
 
 pub use error::SimError;
 pub use run::{RunOutput, simulate};
-pub use scenario::Scenario;
+pub use scenario::{Scenario, ScenarioError, load_file, load_str};
 pub use summary::{Numerics, SpecVerdict, Summary};
 pub use trace::Trace;

@@ -245,3 +245,19 @@ fn run_check_passes_without_specs() {
     d.azel(&["run", "open-loop-static", "--out", "o", "--check"])
         .code(0);
 }
+
+#[test]
+#[ignore = "needs the simulator (lead)"]
+fn run_diverged_exits_3_with_time_and_state() {
+    // The coasting axes start at 0.5 rad/s; a divergence limit of 0.1 rad/s stops
+    // the run at once.
+    let d = Dir::new();
+    let text = builtin("coasting-frictionless")
+        .unwrap()
+        .text
+        .replace("[simulation]", "[simulation]\nmax_rate_rad_s = 0.1");
+    d.write("runaway.toml", &text);
+    d.azel(&["run", "runaway.toml", "--out", "o"])
+        .code(3)
+        .stderr_has("diverged at t = ");
+}

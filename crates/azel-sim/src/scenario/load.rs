@@ -340,6 +340,7 @@ impl Ctx<'_> {
             (Some(span), Some(_)) if found.complete => {
                 self.text.get(span.clone()).map(|s| s.trim().to_string())
             }
+            (_, Some(v)) if v.is_empty() => None,
             (_, Some(v)) if !found.complete => Some(format!("{v} (default)")),
             (_, v) => v,
         };
@@ -421,16 +422,86 @@ impl Ctx<'_> {
             Some((what, expected)) => (what.to_string(), expected.to_string()),
             None => (message.to_string(), String::new()),
         };
+        // Inside tagged tables serde buffers the table and the path stops at it;
+        // find the user's value the message describes.
+        let found = locate(doc.as_table(), path);
+        let field = match (&found.value, found.complete) {
+            (None, true) => find_value(doc.as_table(), path, &problem).unwrap_or(path.to_string()),
+            _ => path.to_string(),
+        };
         self.at_field(
             doc,
             InputErrorKind::WrongType,
-            path,
+            &field,
             Some(String::new()),
             problem,
             friendly_type(&allowed),
             None,
         )
     }
+}
+
+/// The path (under `path`) of the first value in the user's document that serde's
+/// `problem` describes (`invalid type: string "x"`, `invalid type: integer `3``,
+/// `invalid length 1`, ...).
+fn find_value(root: &Table, path: &str, problem: &str) -> Option<String> {
+    let what = problem
+        .strip_prefix("invalid type: ")
+        .or_else(|| problem.strip_prefix("invalid value: "))
+        .unwrap_or(problem);
+    let ticked = || what.split('`').nth(1);
+    let matches = |v: &Value| -> bool {
+        match v {
+            Value::String(s) => what
+                .strip_prefix("string ")
+                .is_some_and(|q| *q == format!("{:?}", s.value())),
+            Value::Integer(i) => {
+                what.starts_with("integer") && ticked() == Some(&i.value().to_string())
+            }
+            Value::Float(f) => {
+                what.starts_with("floating point")
+                    && ticked().and_then(|t| t.parse::<f64>().ok()) == Some(*f.value())
+            }
+            Value::Boolean(b) => {
+                what.starts_with("boolean") && ticked() == Some(&b.value().to_string())
+            }
+            Value::Array(a) => what
+                .strip_prefix("invalid length ")
+                .and_then(|n| n.parse::<usize>().ok())
+                .is_some_and(|n| n == a.len()),
+            _ => false,
+        }
+    };
+    fn walk(node: Node<'_>, path: &str, matches: &dyn Fn(&Value) -> bool) -> Option<String> {
+        let here = |v: &Value| matches(v).then(|| path.to_string());
+        match node {
+            Node::Table(t) => t
+                .iter()
+                .find_map(|(k, item)| walk(Node::of_item(item), &join(path, k), matches)),
+            Node::Inline(t) => t
+                .iter()
+                .find_map(|(k, v)| walk(Node::of_value(v), &join(path, k), matches)),
+            Node::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(Node::of_value(v), &format!("{path}[{i}]"), matches)),
+            Node::Tables(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, t)| walk(Node::Table(t), &format!("{path}[{i}]"), matches)),
+            Node::Value(v) => here(v),
+            Node::None => None,
+        }
+        .or_else(|| match node {
+            Node::Array(a) => here(&Value::Array(a.clone())),
+            _ => None,
+        })
+    }
+    let mut node = Node::Table(root);
+    for seg in parse_path(path) {
+        node = node.child(&seg)?.0;
+    }
+    walk(node, path, &matches)
 }
 
 /// What a required field takes.
@@ -449,6 +520,8 @@ fn friendly_type(expected: &str) -> String {
         "f64" => "a number".into(),
         "u64" | "u32" => "a whole number >= 0".into(),
         "a string" | "a borrowed string" => "a string".into(),
+        e if e.starts_with("internally tagged enum") => "a table with a `kind` key".into(),
+        e if e.starts_with("struct ") => "a table".into(),
         e => e.to_string(),
     }
 }

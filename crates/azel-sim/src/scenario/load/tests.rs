@@ -451,3 +451,43 @@ fn resolved_toml_round_trips() {
         assert_eq!(back, s, "{text}");
     }
 }
+
+#[test]
+fn wrong_types_inside_tagged_tables_point_at_the_value() {
+    bad(
+        &format!(
+            "{HEAD}[open_loop.azimuth]\nkind = \"step\"\ninitial_v = \"x\"\nfinal_v = 1\ntime_s = 0\n"
+        ),
+        InputErrorKind::WrongType,
+        &[
+            "user.toml:5:13:",
+            "open_loop.azimuth.initial_v = \"x\"",
+            "expected a number",
+        ],
+    );
+    bad(
+        &format!("{HEAD}[open_loop.azimuth]\nkind = \"table\"\npoints = [[0, 1], [1]]\n"),
+        InputErrorKind::WrongType,
+        &[
+            "user.toml:5:",
+            "open_loop.azimuth.points[1] = [1]",
+            "length 2",
+        ],
+    );
+    bad(
+        &format!(
+            "{HEAD}[base_motion]\nkind = \"sinusoids\"\nroll = [{{ amplitude_rad = true, frequency_rad_s = 1 }}]\n"
+        ),
+        InputErrorKind::WrongType,
+        &["user.toml:5:", "base_motion.roll[0].amplitude_rad = true"],
+    );
+    bad(
+        &format!("{HEAD}[open_loop]\nazimuth = 3\n"),
+        InputErrorKind::WrongType,
+        &[
+            "user.toml:4:11:",
+            "open_loop.azimuth = 3",
+            "a table with a `kind` key",
+        ],
+    );
+}
