@@ -72,7 +72,7 @@ mod tests {
         for b in builtins() {
             let s = b.load().unwrap_or_else(|e| panic!("{}: {e}", b.name));
             assert_eq!(s.name, b.name, "{}: file name vs entry", b.path);
-            assert!(!s.description.is_empty(), "{}: no description", b.path);
+            assert_eq!(s.description, b.description, "{}: description", b.path);
             assert!(!b.description.contains('\n'));
         }
     }

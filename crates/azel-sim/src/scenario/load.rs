@@ -372,8 +372,14 @@ impl Ctx<'_> {
             // serde_path_to_error's path may or may not end at the unknown key.
             let field = if path.rsplit('.').next() == Some(name) {
                 path.to_string()
-            } else {
+            } else if locate(doc.as_table(), &join(path, name)).complete {
                 join(path, name)
+            } else {
+                // Inside a tagged table the path stops at the table: find the key.
+                find_path(doc.as_table(), path, &|p, _| {
+                    p.rsplit('.').next() == Some(name)
+                })
+                .unwrap_or_else(|| join(path, name))
             };
             return self.at_field(
                 doc,
@@ -472,36 +478,43 @@ fn find_value(root: &Table, path: &str, problem: &str) -> Option<String> {
             _ => false,
         }
     };
-    fn walk(node: Node<'_>, path: &str, matches: &dyn Fn(&Value) -> bool) -> Option<String> {
-        let here = |v: &Value| matches(v).then(|| path.to_string());
+    find_path(root, path, &|_, node| match node {
+        Node::Value(v) => matches(v),
+        Node::Array(a) => matches(&Value::Array((*a).clone())),
+        _ => false,
+    })
+}
+
+/// The first path under `path` (pre-order, in the user's order) whose node
+/// satisfies `pred(path, node)`.
+fn find_path(root: &Table, path: &str, pred: &dyn Fn(&str, &Node<'_>) -> bool) -> Option<String> {
+    fn walk(node: Node<'_>, path: &str, pred: &dyn Fn(&str, &Node<'_>) -> bool) -> Option<String> {
+        if pred(path, &node) {
+            return Some(path.to_string());
+        }
         match node {
             Node::Table(t) => t
                 .iter()
-                .find_map(|(k, item)| walk(Node::of_item(item), &join(path, k), matches)),
+                .find_map(|(k, item)| walk(Node::of_item(item), &join(path, k), pred)),
             Node::Inline(t) => t
                 .iter()
-                .find_map(|(k, v)| walk(Node::of_value(v), &join(path, k), matches)),
+                .find_map(|(k, v)| walk(Node::of_value(v), &join(path, k), pred)),
             Node::Array(a) => a
                 .iter()
                 .enumerate()
-                .find_map(|(i, v)| walk(Node::of_value(v), &format!("{path}[{i}]"), matches)),
+                .find_map(|(i, v)| walk(Node::of_value(v), &format!("{path}[{i}]"), pred)),
             Node::Tables(a) => a
                 .iter()
                 .enumerate()
-                .find_map(|(i, t)| walk(Node::Table(t), &format!("{path}[{i}]"), matches)),
-            Node::Value(v) => here(v),
-            Node::None => None,
+                .find_map(|(i, t)| walk(Node::Table(t), &format!("{path}[{i}]"), pred)),
+            Node::Value(_) | Node::None => None,
         }
-        .or_else(|| match node {
-            Node::Array(a) => here(&Value::Array(a.clone())),
-            _ => None,
-        })
     }
     let mut node = Node::Table(root);
     for seg in parse_path(path) {
         node = node.child(&seg)?.0;
     }
-    walk(node, path, &matches)
+    walk(node, path, pred)
 }
 
 /// What a required field takes.

@@ -491,3 +491,18 @@ fn wrong_types_inside_tagged_tables_point_at_the_value() {
         ],
     );
 }
+
+#[test]
+fn unknown_field_deep_in_a_tagged_table() {
+    bad(
+        &format!(
+            "{HEAD}[base_motion]\nkind = \"sinusoids\"\nroll = [{{ amplitude_rad = 0.1, frequency_rad_s = 1 }}, {{ amplitud_rad = 1 }}]\n"
+        ),
+        InputErrorKind::UnknownField,
+        &[
+            "user.toml:5:",
+            "base_motion.roll[1].amplitud_rad",
+            "did you mean `amplitude_rad`?",
+        ],
+    );
+}
