@@ -13,6 +13,6 @@ pub mod trace;
 
 pub use error::SimError;
 pub use run::{CommandSource, Measurements, RunOutput, simulate, simulate_with};
-pub use scenario::Scenario;
+pub use scenario::{Scenario, ScenarioError, load_file, load_str};
 pub use summary::{Numerics, SpecVerdict, Summary};
 pub use trace::Trace;
