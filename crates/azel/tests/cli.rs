@@ -198,7 +198,6 @@ fn unwritable_output_folder_exits_2_naming_it() {
 }
 
 #[test]
-#[ignore = "needs the simulator (lead)"]
 fn run_builtin_writes_summary_and_trace() {
     let d = Dir::new();
     let r = d.azel(&["run", "coasting-frictionless", "--out", "out"]);
@@ -221,7 +220,6 @@ fn run_builtin_writes_summary_and_trace() {
 }
 
 #[test]
-#[ignore = "needs the simulator (lead)"]
 fn run_defaults_to_results_named_after_the_scenario() {
     let d = Dir::new();
     d.write(
@@ -238,7 +236,6 @@ fn run_defaults_to_results_named_after_the_scenario() {
 }
 
 #[test]
-#[ignore = "needs the simulator (lead)"]
 fn run_check_passes_without_specs() {
     // Open-loop scenarios carry no specs: `--check` passes (exit 0).
     let d = Dir::new();
@@ -247,7 +244,6 @@ fn run_check_passes_without_specs() {
 }
 
 #[test]
-#[ignore = "needs the simulator (lead)"]
 fn run_diverged_exits_3_with_time_and_state() {
     // The coasting axes start at 0.5 rad/s; a divergence limit of 0.1 rad/s stops
     // the run at once.
