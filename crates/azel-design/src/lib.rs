@@ -55,6 +55,7 @@
 //! # Ok::<(), azel_design::DesignError>(())
 //! ```
 
+pub mod design;
 pub mod error;
 pub mod map;
 pub mod margins;

@@ -1,0 +1,886 @@
+//! "Design = paper": every controller gain of the platform from the plant
+//! parameters, the gyro and the specifications ([`DesignTargets`]), by the
+//! paper's formulas (6)-(14) as corrected in `NOTES.md`, with a provenance
+//! record per gain (value, unit, formula, inputs) that reports can print.
+//!
+//! Per axis (independent joint control):
+//!
+//! - **Position** ([`PositionGains`]): `K`, `a` from (6) with `J_max`,
+//!   `F_v,min`; `K_p = max(` (8) with `F_c,max` and the PD error bound`,`
+//!   the rise time`)`; `K_d` from (9). Fine PID: `K_p` from the hunting
+//!   amplitude (11) with the `(1 + M)` slip overshoot, for an amplitude of
+//!   `hunting_margin * precision` in the worse direction; `K_d` for the slip
+//!   damping ratio `zeta` (mass `J_max`, stiffness `R K_tau K_p`, damping
+//!   `F_v,min + R K_tau K_d`); `K_i` from the period (11), limited to a fraction
+//!   of the Routh bound `K_i < K_p (a + K K_d)` of PID around `K/(s(s+a))`.
+//!   Ellipse (10): `e_lim` a multiple of the PD's stick error
+//!   `F_s,max/(R K_tau K_p)`, `qdot_lim = w_n e_lim` with `w_n = sqrt(K K_p)`.
+//! - **Cascade** ([`CascadeGains`]): inner PI by (12)-(13) on
+//!   `K/(tau s + 1)`, `K = R K_tau/F_v,min`, `tau = J_max/F_v,min`. Outer PI on
+//!   the paper's (14) model, *reading* the closed inner loop as the first-order
+//!   lag `w_b/(s + w_b)` (`K_eq = a_eq = w_b`, its -3 dB bandwidth, unit DC
+//!   gain) times the gyro (4): the largest `K_i` whose phase margin is at least
+//!   the target, searched over `K_p` (see [`search_pi`]). The margins of the
+//!   cascade as built (outer PI around the exact closed inner loop and the
+//!   gyro) are then computed and reported.
+//! - **Friction compensation** ([`FrictionCompGains`]): PI on the gyro rate,
+//!   designed like the outer loop on the raw plant `K = R K_tau/J_max`,
+//!   `a = F_v,min/J_max`; feed-forward = the nominal static friction model
+//!   divided by `R K_tau`.
+//!
+//! All of this is continuous-time, as in the paper; `NOTES.md` warns that the
+//! sampled loop has less margin, which the caller should check on the
+//! discrete loop (`tf::DiscreteTf`).
+
+mod targets;
+#[cfg(test)]
+mod tests;
+
+pub use targets::{
+    DesignTargets, FrictionCompTargets, InnerTargets, OuterTargets, PositionTargets,
+};
+
+use azel_control::{
+    AntiWindup, CascadeGains, FrictionCompGains, InertialLaw, IntegratorForm, KiSchedule,
+    PlatformConfig, PositionGains, StribeckVolts,
+};
+use azel_plant::sensors::GyroParams;
+use azel_plant::{AxisParams, ParamError, PlatformParams};
+use nalgebra::Complex;
+use serde::Serialize;
+
+use crate::error::DesignError;
+use crate::margins::{self, FreqGrid};
+use crate::paper::{self, GyroLoop, StictionSide};
+use crate::poly::Poly;
+
+/// Axis names in index order.
+pub const AXES: [&str; 2] = ["azimuth", "elevation"];
+
+/// Why [`paper_design`] refused or failed. Each variant names the input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PaperDesignError {
+    /// The platform parameters are not physical.
+    #[error("plant: {0}")]
+    Plant(ParamError),
+    /// The gyro parameters are not physical.
+    #[error("gyro: {0}")]
+    Gyro(ParamError),
+    /// A design target is out of range.
+    #[error("targets.{field} = {value}: expected {allowed}")]
+    Target {
+        /// Dotted field path inside [`DesignTargets`].
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// A formula refused its inputs for one axis.
+    #[error("{axis}: {step}: {source}")]
+    Step {
+        /// Axis name.
+        axis: &'static str,
+        /// Which gain was being designed.
+        step: &'static str,
+        /// The formula's error (names its input).
+        #[source]
+        source: DesignError,
+    },
+    /// No PI gains inside (14) reach the phase-margin target.
+    #[error(
+        "{axis}: no PI gains for the {loop_name} reach a phase margin of {target_deg} deg inside (14); lower the target"
+    )]
+    NoFeasiblePi {
+        /// Axis name.
+        axis: &'static str,
+        /// `outer loop` or `friction compensation`.
+        loop_name: &'static str,
+        /// The target, degrees.
+        target_deg: f64,
+    },
+    /// azel-control refused a designed parameter (a bug of the design if it happens).
+    #[error("{axis}: azel-control refused `{parameter}` (allowed: {allowed})")]
+    Control {
+        /// Axis name.
+        axis: &'static str,
+        /// Parameter named by azel-control.
+        parameter: &'static str,
+        /// What azel-control allows.
+        allowed: &'static str,
+    },
+}
+
+/// One named input of a formula.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Input {
+    /// Name as in the formula.
+    pub name: &'static str,
+    /// Value (unit in the name or the formula).
+    pub value: f64,
+}
+
+/// Where one gain came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GainProvenance {
+    /// `azimuth` or `elevation`.
+    pub axis: &'static str,
+    /// Gain path, e.g. `position.kp_v_per_rad`.
+    pub gain: &'static str,
+    /// Designed value.
+    pub value: f64,
+    /// Unit of `value`.
+    pub unit: &'static str,
+    /// The equation used, e.g. `eq. (9): K_d = (2 sqrt(K K_p) - a)/K`.
+    pub formula: &'static str,
+    /// Its inputs.
+    pub inputs: Vec<Input>,
+    /// What was limited or chosen, if anything.
+    pub note: Option<String>,
+}
+
+/// Result of [`search_pi`]: the chosen PI point and its margins on the design loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PiPoint {
+    /// Proportional gain.
+    pub kp: f64,
+    /// Integral gain, 1/s times `kp`'s unit.
+    pub ki: f64,
+    /// Boundary (14) at `kp`.
+    pub ki_max: f64,
+    /// `ki / ki_max` (< 1 inside (14)).
+    pub ki_ratio: f64,
+    /// Phase margin of the design loop, degrees.
+    pub phase_margin_deg: f64,
+    /// Gain margin of the design loop (ratio).
+    pub gain_margin: f64,
+}
+
+/// Margins of a loop as actually built.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LoopCheck {
+    /// Closed loop asymptotically stable (roots of its characteristic polynomial).
+    pub stable: bool,
+    /// Largest real part of the closed-loop poles, 1/s.
+    pub max_pole_real: f64,
+    /// Phase margin, degrees.
+    pub phase_margin_deg: f64,
+    /// Gain margin (ratio; infinite if the phase never crosses -180 deg).
+    pub gain_margin: f64,
+    /// Delay margin, s.
+    pub delay_margin_s: f64,
+}
+
+/// Intermediate results of one axis, for reports and tests.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AxisChecks {
+    /// Position plant (6) `K/(s(s+a))`.
+    pub position_plant: paper::PositionPlant,
+    /// Rate plant of the inner loop.
+    pub velocity_plant: paper::VelocityPlant,
+    /// Predicted hunting per direction `[positive, negative]` with the fine gains
+    /// (`None` for a direction without stiction drop, `F_s <= F_c`).
+    pub hunting: [Option<paper::HuntingEstimate>; 2],
+    /// Slip damping ratio achieved with the fine `K_d` (>= target if `K_d` clipped at 0).
+    pub fine_slip_damping: f64,
+    /// Routh bound `K_p (a + K K_d)` of the fine PID, V/(rad s).
+    pub fine_ki_routh_bound: f64,
+    /// True if the period target asked for more `K_i` than allowed.
+    pub fine_ki_limited: bool,
+    /// Inner closed-loop -3 dB bandwidth `w_b`, rad/s (the outer design's `K_eq = a_eq`).
+    pub inner_bandwidth_rad_s: f64,
+    /// Outer PI on the design model (14).
+    pub outer_design: PiPoint,
+    /// The cascade as built (exact inner closed loop) with the outer PI.
+    pub cascade_as_built: LoopCheck,
+    /// `m K_i / K_i,max`: the standstill gain relative to (14) (the axis is stuck
+    /// there, so the linear model does not apply; reported, not limited).
+    pub standstill_ki_ratio: f64,
+    /// Friction-compensation PI on its design loop (14).
+    pub friction_comp_design: PiPoint,
+}
+
+/// The complete design of one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AxisDesign {
+    /// Position mode.
+    pub position: PositionGains<f64>,
+    /// Inertial cascade.
+    pub cascade: CascadeGains<f64>,
+    /// Friction-compensation inertial controller.
+    pub friction_comp: FrictionCompGains<f64>,
+    /// Intermediate results and verifications.
+    pub checks: AxisChecks,
+}
+
+/// Which inertial-mode law [`PaperDesign::platform_config`] installs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InertialChoice {
+    /// The cascade of Fig. 4.
+    Cascade,
+    /// Single loop with static friction compensation.
+    FrictionCompensation,
+}
+
+/// Output of [`paper_design`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PaperDesign {
+    /// The targets used.
+    pub targets: DesignTargets,
+    /// Amplifier limits `[az, el]`, V.
+    pub limit_v: [f64; 2],
+    /// Per axis `[azimuth, elevation]`.
+    pub axes: [AxisDesign; 2],
+    /// One record per designed gain, both axes.
+    pub provenance: Vec<GainProvenance>,
+}
+
+impl PaperDesign {
+    /// The run-time configuration with the chosen inertial law,
+    /// `limit_v` = the amplifier limits.
+    pub fn platform_config(&self, law: InertialChoice) -> PlatformConfig<f64> {
+        let [a, e] = &self.axes;
+        PlatformConfig {
+            sample_time_s: self.targets.sample_time_s,
+            limit_v: self.limit_v,
+            position: [a.position, e.position],
+            inertial: match law {
+                InertialChoice::Cascade => InertialLaw::Cascade([a.cascade, e.cascade]),
+                InertialChoice::FrictionCompensation => {
+                    InertialLaw::FrictionCompensation([a.friction_comp, e.friction_comp])
+                }
+            },
+        }
+    }
+}
+
+/// Frequency grid of the design searches and checks, rad/s.
+fn design_grid() -> FreqGrid {
+    FreqGrid::log(1e-3, 1e5, 2000).expect("constant grid is valid")
+}
+
+struct Recorder<'a> {
+    axis: &'static str,
+    out: &'a mut Vec<GainProvenance>,
+}
+
+impl Recorder<'_> {
+    fn rec(
+        &mut self,
+        gain: &'static str,
+        value: f64,
+        unit: &'static str,
+        formula: &'static str,
+        inputs: &[(&'static str, f64)],
+        note: Option<String>,
+    ) -> f64 {
+        self.out.push(GainProvenance {
+            axis: self.axis,
+            gain,
+            value,
+            unit,
+            formula,
+            inputs: inputs
+                .iter()
+                .map(|&(name, value)| Input { name, value })
+                .collect(),
+            note,
+        });
+        value
+    }
+}
+
+/// The PI point on `loop_` with phase margin `>= pm_target_deg` (and stable,
+/// inside (14)) that maximises `K_i`.
+///
+/// For each `K_p` of a grid over the stable range of (14) the largest
+/// admissible `K_i` is found by bisection on `(0, K_i,max)` (the phase margin of
+/// a PI loop falls as `K_i` grows at fixed `K_p`); a second, finer grid around
+/// the best `K_p` refines it. `None` if no `K_p` reaches the target.
+pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
+    let grid = design_grid();
+    let ok = |kp: f64, ki: f64| {
+        loop_.is_stable(kp, ki)
+            && margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid).phase_margin_deg()
+                >= pm_target_deg
+    };
+    let best_ki_at = |kp: f64| -> Option<f64> {
+        let ki_max = loop_.ki_max(kp)?;
+        let mut lo = 1e-9 * ki_max;
+        if !ok(kp, lo) {
+            return None;
+        }
+        let mut hi = ki_max;
+        for _ in 0..60 {
+            if hi / lo - 1.0 < 1e-6 {
+                break;
+            }
+            let mid = (lo * hi).sqrt();
+            if ok(kp, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(lo)
+    };
+    let (_, kp_hi) = loop_.kp_range();
+    let n = 60;
+    let mut best: Option<(f64, f64)> = None;
+    let scan = |kps: &mut dyn Iterator<Item = f64>, best: &mut Option<(f64, f64)>| {
+        for kp in kps {
+            if let Some(ki) = best_ki_at(kp)
+                && best.is_none_or(|(_, b)| ki > b)
+            {
+                *best = Some((kp, ki));
+            }
+        }
+    };
+    let step = kp_hi / f64::from(n + 1);
+    scan(&mut (1..=n).map(|j| step * f64::from(j)), &mut best);
+    let (kp0, _) = best?;
+    let fine = step / 20.0;
+    scan(
+        &mut (-20..=20)
+            .map(|j| kp0 + fine * f64::from(j))
+            .filter(|&kp| kp > 0.0 && kp < kp_hi),
+        &mut best,
+    );
+    let (kp, ki) = best?;
+    let ki_max = loop_.ki_max(kp)?;
+    let m = margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid);
+    Some(PiPoint {
+        kp,
+        ki,
+        ki_max,
+        ki_ratio: ki / ki_max,
+        phase_margin_deg: m.phase_margin_deg(),
+        gain_margin: m.gain_margin_ratio(),
+    })
+}
+
+/// Outer PI around the exact closed inner loop and the gyro.
+struct CascadeModel {
+    k: f64,
+    tau_s: f64,
+    inner_kp: f64,
+    inner_ki: f64,
+    omega_g: f64,
+    damping_g: f64,
+}
+
+impl CascadeModel {
+    fn inner_open(&self, s: Complex<f64>) -> Complex<f64> {
+        (Complex::new(self.inner_kp, 0.0) + Complex::new(self.inner_ki, 0.0) / s) * self.k
+            / (s * self.tau_s + 1.0)
+    }
+
+    fn inner_closed(&self, s: Complex<f64>) -> Complex<f64> {
+        let l = self.inner_open(s);
+        l / (l + 1.0)
+    }
+
+    fn gyro(&self, s: Complex<f64>) -> Complex<f64> {
+        let wg = self.omega_g;
+        Complex::new(wg * wg, 0.0) / (s * s + s * (2.0 * self.damping_g * wg) + wg * wg)
+    }
+
+    fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
+        let s = Complex::new(0.0, w);
+        (Complex::new(kp, 0.0) + Complex::new(ki, 0.0) / s) * self.inner_closed(s) * self.gyro(s)
+    }
+
+    /// Characteristic polynomial `s D_i D_g + (kp s + ki) N_i w_g^2`.
+    fn char_poly(&self, kp: f64, ki: f64) -> Poly {
+        let wg = self.omega_g;
+        let n_i = Poly::from_desc(&[self.k * self.inner_kp, self.k * self.inner_ki]);
+        let d_i = Poly::from_desc(&[
+            self.tau_s,
+            1.0 + self.k * self.inner_kp,
+            self.k * self.inner_ki,
+        ]);
+        let d_g = Poly::from_desc(&[1.0, 2.0 * self.damping_g * wg, wg * wg]);
+        let lhs = &(&Poly::x() * &d_i) * &d_g;
+        let rhs = &(&Poly::from_desc(&[kp, ki]) * &n_i).scale(wg * wg);
+        &lhs + rhs
+    }
+
+    fn check(&self, kp: f64, ki: f64) -> Result<LoopCheck, DesignError> {
+        let roots = self.char_poly(kp, ki).roots()?;
+        let max_re = roots.iter().map(|r| r.re).fold(f64::NEG_INFINITY, f64::max);
+        let m = margins::margins(|w| self.outer_loop(kp, ki, w), &design_grid());
+        Ok(LoopCheck {
+            stable: max_re < 0.0,
+            max_pole_real: max_re,
+            phase_margin_deg: m.phase_margin_deg(),
+            gain_margin: m.gain_margin_ratio(),
+            delay_margin_s: m.delay_margin_s,
+        })
+    }
+}
+
+fn stiction_sides(axis: &AxisParams) -> [StictionSide; 2] {
+    let f = &axis.friction;
+    [f.positive, f.negative].map(|s| StictionSide {
+        f_s_nm: s.static_nm,
+        f_c_nm: s.coulomb_nm,
+    })
+}
+
+/// Designs every gain of both axes (module docs) and records where each came from.
+///
+/// # Errors
+/// [`PaperDesignError::Plant`] / [`PaperDesignError::Gyro`] for non-physical
+/// parameters, [`PaperDesignError::Target`] for a bad target, and
+/// [`PaperDesignError::Step`] / [`PaperDesignError::NoFeasiblePi`] when a
+/// formula has no solution for the given numbers.
+pub fn paper_design(
+    plant: &PlatformParams,
+    gyro: &GyroParams,
+    targets: &DesignTargets,
+) -> Result<PaperDesign, PaperDesignError> {
+    plant.validate().map_err(PaperDesignError::Plant)?;
+    gyro.validate().map_err(PaperDesignError::Gyro)?;
+    targets.validate()?;
+    let j_max = plant.inertia.max_kg_m2();
+    let mut provenance = Vec::new();
+    let mut design_axis = |i: usize| -> Result<AxisDesign, PaperDesignError> {
+        let mut rec = Recorder {
+            axis: AXES[i],
+            out: &mut provenance,
+        };
+        design_one_axis(plant.axes()[i], j_max[i], gyro, targets, &mut rec)
+    };
+    let az = design_axis(0)?;
+    let el = design_axis(1)?;
+    Ok(PaperDesign {
+        targets: *targets,
+        limit_v: [
+            plant.azimuth.drive.amplifier_limit_v,
+            plant.elevation.drive.amplifier_limit_v,
+        ],
+        axes: [az, el],
+        provenance,
+    })
+}
+
+fn design_one_axis(
+    axis: &AxisParams,
+    j_max: f64,
+    gyro: &GyroParams,
+    t: &DesignTargets,
+    rec: &mut Recorder<'_>,
+) -> Result<AxisDesign, PaperDesignError> {
+    let name = rec.axis;
+    let step = |step: &'static str| {
+        move |source| PaperDesignError::Step {
+            axis: name,
+            step,
+            source,
+        }
+    };
+    let control = |e: azel_control::ConfigError| PaperDesignError::Control {
+        axis: name,
+        parameter: e.parameter,
+        allowed: e.allowed,
+    };
+    let r = axis.drive.gear_ratio;
+    let kt = axis.drive.torque_constant_nm_per_v;
+    let rk = axis.drive.axis_torque_per_volt();
+    let fv = axis.friction.viscous_min();
+    let sides = stiction_sides(axis);
+    let fc_max = sides[0].f_c_nm.max(sides[1].f_c_nm);
+    let fs_max = sides[0].f_s_nm.max(sides[1].f_s_nm);
+    let p = &t.position;
+
+    // ---- Position: coarse PD (6), (8), (9).
+    let pp = paper::position_plant(r, kt, j_max, fv).map_err(step("position plant (6)"))?;
+    rec.rec(
+        "plant.K",
+        pp.k,
+        "rad/(V s^2)",
+        "eq. (6): K = R K_tau / J_max",
+        &[("R", r), ("K_tau_nm_per_v", kt), ("J_max_kg_m2", j_max)],
+        None,
+    );
+    rec.rec(
+        "plant.a",
+        pp.a,
+        "1/s",
+        "eq. (6): a = F_v,min / J_max",
+        &[("F_v_min_nm_s_per_rad", fv), ("J_max_kg_m2", j_max)],
+        None,
+    );
+    let e_pd = p.pd_error_bound_mrad * 1e-3;
+    let kp_err =
+        paper::kp_for_error_bound(fc_max, r, kt, e_pd).map_err(step("position.kp_v_per_rad"))?;
+    let kp_rise =
+        paper::kp_for_rise_time(pp.k, p.rise_time_s).map_err(step("position.kp_v_per_rad"))?;
+    let kp = kp_err.max(kp_rise);
+    rec.rec(
+        "position.kp_v_per_rad",
+        kp,
+        "V/rad",
+        "max of eq. (8) K_p = F_c,max/(R K_tau e_max) and the rise time K_p = (3.3579/t_r)^2/K",
+        &[
+            ("F_c_max_nm", fc_max),
+            ("R_K_tau_nm_per_v", rk),
+            ("e_max_rad", e_pd),
+            ("kp_eq8", kp_err),
+            ("rise_time_s", p.rise_time_s),
+            ("K", pp.k),
+            ("kp_rise", kp_rise),
+        ],
+        Some(if kp_err >= kp_rise {
+            "the error bound (8) dominates".into()
+        } else {
+            "the rise time dominates".into()
+        }),
+    );
+    let kd = paper::kd_critical(pp.k, pp.a, kp).map_err(step("position.kd_v_s_per_rad"))?;
+    rec.rec(
+        "position.kd_v_s_per_rad",
+        kd,
+        "V s/rad",
+        "eq. (9): K_d = (2 sqrt(K K_p) - a)/K",
+        &[("K", pp.k), ("a", pp.a), ("K_p", kp)],
+        None,
+    );
+
+    // ---- Fine PID (11) with the (1 + M) correction of NOTES.md.
+    let a_target = p.hunting_margin * p.precision_mrad * 1e-3;
+    let zeta = p.fine_damping;
+    let m_over = paper::slip_overshoot(zeta).map_err(step("position.kp_fine_v_per_rad"))?;
+    let stick: Vec<(usize, StictionSide)> = sides
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(_, s)| s.f_s_nm > s.f_c_nm)
+        .collect();
+    let mut kp_fine = 0.0f64;
+    let mut worst = 0.0f64;
+    for (_, s) in &stick {
+        kp_fine = kp_fine.max(
+            paper::kp_for_hunting_amplitude(*s, r, kt, zeta, a_target)
+                .map_err(step("position.kp_fine_v_per_rad"))?,
+        );
+        worst = worst.max(s.f_s_nm - s.f_c_nm);
+    }
+    let kp_fine = if stick.is_empty() {
+        rec.rec(
+            "position.kp_fine_v_per_rad",
+            kp,
+            "V/rad",
+            "no stiction drop (F_s <= F_c both ways): K_p,fine = K_p",
+            &[("K_p", kp)],
+            Some("no hunting to bound".into()),
+        )
+    } else {
+        rec.rec("position.kp_fine_v_per_rad", kp_fine, "V/rad",
+            "eq. (11) with NOTES.md: K_p = (1 + M)(F_s - F_c)_max / (2 R K_tau A), M = exp(-pi zeta/sqrt(1 - zeta^2))",
+            &[("F_s_minus_F_c_max_nm", worst), ("M", m_over), ("zeta", zeta), ("R_K_tau_nm_per_v", rk),
+              ("A_rad", a_target), ("hunting_margin", p.hunting_margin), ("precision_rad", p.precision_mrad * 1e-3)],
+            None)
+    };
+    let kd_raw = (2.0 * zeta * (j_max * rk * kp_fine).sqrt() - fv) / rk;
+    let kd_fine = kd_raw.max(0.0);
+    rec.rec(
+        "position.kd_fine_v_s_per_rad",
+        kd_fine,
+        "V s/rad",
+        "slip damping: K_d = (2 zeta sqrt(J_max R K_tau K_p,fine) - F_v,min) / (R K_tau)",
+        &[
+            ("zeta", zeta),
+            ("J_max_kg_m2", j_max),
+            ("R_K_tau_nm_per_v", rk),
+            ("K_p_fine", kp_fine),
+            ("F_v_min_nm_s_per_rad", fv),
+        ],
+        (kd_raw < 0.0).then(|| {
+            format!("clipped at 0 from {kd_raw}: the viscous friction alone damps more than zeta")
+        }),
+    );
+    let fine_slip_damping = paper::slip_damping_ratio(j_max, fv, r, kt, kp_fine, kd_fine)
+        .map_err(step("position.kd_fine_v_s_per_rad"))?;
+    let routh = kp_fine * (pp.a + pp.k * kd_fine);
+    let ki_cap = p.fine_routh_fraction * routh;
+    let mut ki_period = 0.0f64;
+    for (_, s) in &stick {
+        ki_period = ki_period.max(
+            paper::ki_for_hunting_period(*s, kp_fine, p.hunting_period_s)
+                .map_err(step("position.ki_fine_v_per_rad_s"))?,
+        );
+    }
+    let fine_ki_limited = stick.is_empty() || ki_period > ki_cap;
+    let ki_fine = if fine_ki_limited { ki_cap } else { ki_period };
+    rec.rec("position.ki_fine_v_per_rad_s", ki_fine, "V/(rad s)",
+        "eq. (11) period: K_i = 4 K_p (F_s + F_c)/(T (F_s - F_c)) (max over directions), limited to f K_p (a + K K_d) (Routh, PID on K/(s(s+a)))",
+        &[("T_s", p.hunting_period_s), ("K_p_fine", kp_fine), ("ki_period", ki_period), ("routh_bound", routh),
+          ("fraction", p.fine_routh_fraction)],
+        fine_ki_limited.then(|| format!(
+            "limited by the Routh bound: the period target asked {ki_period:.6e}, the predicted periods are longer")));
+    let hunting = [0, 1].map(|d| {
+        stick.iter().find(|(i, _)| *i == d).and_then(|(_, s)| {
+            paper::hunting_estimate(*s, r, kt, kp_fine, ki_fine, fine_slip_damping).ok()
+        })
+    });
+    let e_stick = fs_max / (rk * kp);
+    let e_lim = p.ellipse_scale * e_stick;
+    rec.rec(
+        "position.e_lim_rad",
+        e_lim,
+        "rad",
+        "eq. (10): e_lim = c F_s,max/(R K_tau K_p) (c times the PD's stick error)",
+        &[
+            ("c", p.ellipse_scale),
+            ("F_s_max_nm", fs_max),
+            ("R_K_tau_nm_per_v", rk),
+            ("K_p", kp),
+        ],
+        None,
+    );
+    let wn = (pp.k * kp).sqrt();
+    let qdot_lim = wn * e_lim;
+    rec.rec(
+        "position.qdot_lim_rad_s",
+        qdot_lim,
+        "rad/s",
+        "eq. (10): qdot_lim = w_n e_lim, w_n = sqrt(K K_p)",
+        &[("w_n_rad_s", wn), ("e_lim_rad", e_lim)],
+        None,
+    );
+    let position = PositionGains {
+        kp_v_per_rad: kp,
+        kd_v_s_per_rad: kd,
+        kp_fine_v_per_rad: kp_fine,
+        ki_fine_v_per_rad_s: ki_fine,
+        kd_fine_v_s_per_rad: kd_fine,
+        e_lim_rad: e_lim,
+        qdot_lim_rad_s: qdot_lim,
+        hysteresis: p.hysteresis,
+        bias_decay_s: p.bias_decay_s,
+        anti_windup: AntiWindup::ConditionalIntegration,
+    };
+
+    // ---- Cascade: inner PI (12)-(13).
+    let vp = paper::velocity_plant(r, kt, j_max, fv).map_err(step("velocity plant"))?;
+    let inner = paper::inner_pi(&vp, t.inner.omega_o_rad_s, t.inner.delta)
+        .map_err(step("cascade.inner_kp_v_s_per_rad"))?;
+    let (w_o, delta) = (t.inner.omega_o_rad_s, t.inner.delta);
+    rec.rec(
+        "cascade.inner_kp_v_s_per_rad",
+        inner.kp,
+        "V s/rad",
+        "eq. (12): K_p = (2 delta w_o tau - 1)/K, K = R K_tau/F_v,min, tau = J_max/F_v,min",
+        &[
+            ("delta", delta),
+            ("w_o_rad_s", w_o),
+            ("tau_s", vp.tau_s),
+            ("K", vp.k),
+        ],
+        None,
+    );
+    rec.rec(
+        "cascade.inner_ki_v_per_rad",
+        inner.ki,
+        "V/rad",
+        "eq. (13): K_i = w_o^2 tau / K",
+        &[("w_o_rad_s", w_o), ("tau_s", vp.tau_s), ("K", vp.k)],
+        None,
+    );
+    let ts = t.sample_time_s;
+    let kt_raw = inner.ki / inner.kp.max(f64::MIN_POSITIVE);
+    let kt_aw = kt_raw.min(1.0 / ts);
+    rec.rec(
+        "cascade.inner_anti_windup.tracking_gain_per_s",
+        kt_aw,
+        "1/s",
+        "back-calculation tracking gain k_t = K_i/K_p (1/T_i), at most 1/T_s",
+        &[("K_i", inner.ki), ("K_p", inner.kp), ("T_s", ts)],
+        (kt_raw > kt_aw).then(|| format!("clipped from {kt_raw} to 1/T_s")),
+    );
+    let model = CascadeModel {
+        k: vp.k,
+        tau_s: vp.tau_s,
+        inner_kp: inner.kp,
+        inner_ki: inner.ki,
+        omega_g: gyro.natural_frequency_rad_s(),
+        damping_g: gyro.damping,
+    };
+    let grid = design_grid();
+    let wb = margins::closed_loop_bandwidth(|w| model.inner_open(Complex::new(0.0, w)), &grid)
+        .ok_or(PaperDesignError::Step {
+            axis: name,
+            step: "inner bandwidth",
+            source: DesignError::Infeasible {
+                name: "inner_bandwidth",
+                value: f64::NAN,
+                reason: "|T| never falls below -3 dB on the grid",
+            },
+        })?;
+    rec.rec(
+        "checks.inner_bandwidth_rad_s",
+        wb,
+        "rad/s",
+        "-3 dB bandwidth of the closed inner loop (12)-(13), numerically",
+        &[("w_o_rad_s", w_o), ("delta", delta)],
+        None,
+    );
+
+    // ---- Outer PI on (14) with K_eq = a_eq = w_b.
+    let g_outer = GyroLoop::new(wb, wb, gyro.natural_frequency_rad_s(), gyro.damping)
+        .map_err(step("outer loop model"))?;
+    let pm_o = t.outer.phase_margin_deg;
+    let outer = search_pi(&g_outer, pm_o).ok_or(PaperDesignError::NoFeasiblePi {
+        axis: name,
+        loop_name: "outer loop",
+        target_deg: pm_o,
+    })?;
+    let outer_inputs = [
+        ("K_eq", wb),
+        ("a_eq", wb),
+        ("w_g_rad_s", gyro.natural_frequency_rad_s()),
+        ("d_g", gyro.damping),
+        ("pm_target_deg", pm_o),
+        ("pm_deg", outer.phase_margin_deg),
+        ("ki_max_eq14", outer.ki_max),
+    ];
+    rec.rec("cascade.outer_kp_small", outer.kp, "1",
+        "eq. (14) model K_eq/(s + a_eq) x gyro (4): the K_p whose largest K_i with PM >= target is largest",
+        &outer_inputs, None);
+    rec.rec(
+        "cascade.outer_ki (schedule base)",
+        outer.ki,
+        "1/s",
+        "largest K_i with PM >= target (bisection at K_p), inside (14)",
+        &outer_inputs,
+        Some(format!("K_i/K_i,max = {:.4}", outer.ki_ratio)),
+    );
+    let cascade_as_built = model
+        .check(outer.kp, outer.ki)
+        .map_err(step("cascade as built"))?;
+    let mult = t.outer.standstill_ki_multiplier;
+    let [v1, v2] = t.outer.schedule_speeds_rad_s;
+    let schedule = KiSchedule::from_points(&[
+        (0.0, mult * outer.ki),
+        (v1, mult * outer.ki),
+        (v2, outer.ki),
+    ])
+    .map_err(control)?;
+    let standstill_ki_ratio = mult * outer.ki / outer.ki_max;
+    rec.rec("cascade.outer_ki_schedule", mult * outer.ki, "1/s",
+        "Fig. 7: [(0, m K_i), (v1, m K_i), (v2, K_i)]",
+        &[("m", mult), ("K_i", outer.ki), ("v1_rad_s", v1), ("v2_rad_s", v2)],
+        Some(format!("standstill m K_i / K_i,max = {standstill_ki_ratio:.4} (axis stuck there: linear model does not hold)")));
+    let rate_limit = axis.reachable_rate_rad_s();
+    rec.rec(
+        "cascade.rate_limit_rad_s",
+        rate_limit,
+        "rad/s",
+        "(R K_tau u_max - F_c)/F_v, smaller direction (AxisParams::reachable_rate_rad_s)",
+        &[
+            ("u_max_v", axis.drive.amplifier_limit_v),
+            ("R_K_tau_nm_per_v", rk),
+        ],
+        None,
+    );
+    let cascade = CascadeGains {
+        inner_kp_v_s_per_rad: inner.kp,
+        inner_ki_v_per_rad: inner.ki,
+        inner_anti_windup: AntiWindup::BackCalculation {
+            tracking_gain_per_s: kt_aw,
+        },
+        outer_kp_large: outer.kp,
+        outer_ki_large_per_s: outer.ki,
+        outer_kp_small: outer.kp,
+        outer_ki_schedule: schedule,
+        large_threshold_rad_s: t.outer.large_threshold_rad_s,
+        threshold_hysteresis_rad_s: t.outer.threshold_hysteresis_rad_s,
+        rate_limit_rad_s: rate_limit,
+        outer_anti_windup: AntiWindup::ConditionalIntegration,
+        outer_integrator_form: IntegratorForm::GainInsideIntegral,
+    };
+
+    // ---- Friction compensation: PI on (14) with the raw plant, static feed-forward.
+    let g_fc = GyroLoop::new(pp.k, pp.a, gyro.natural_frequency_rad_s(), gyro.damping)
+        .map_err(step("friction-compensation loop model"))?;
+    let pm_f = t.friction_comp.phase_margin_deg;
+    let fcp = search_pi(&g_fc, pm_f).ok_or(PaperDesignError::NoFeasiblePi {
+        axis: name,
+        loop_name: "friction compensation",
+        target_deg: pm_f,
+    })?;
+    let fc_inputs = [
+        ("K", pp.k),
+        ("a", pp.a),
+        ("w_g_rad_s", gyro.natural_frequency_rad_s()),
+        ("d_g", gyro.damping),
+        ("pm_target_deg", pm_f),
+        ("pm_deg", fcp.phase_margin_deg),
+        ("ki_max_eq14", fcp.ki_max),
+    ];
+    rec.rec("friction_comp.kp_v_s_per_rad", fcp.kp, "V s/rad",
+        "eq. (14) on K/(s + a) x gyro (4), K = R K_tau/J_max, a = F_v,min/J_max: K_p of the largest K_i with PM >= target",
+        &fc_inputs, None);
+    rec.rec(
+        "friction_comp.ki_v_per_rad",
+        fcp.ki,
+        "V/rad",
+        "largest K_i with PM >= target, inside (14)",
+        &fc_inputs,
+        Some(format!("K_i/K_i,max = {:.4}", fcp.ki_ratio)),
+    );
+    let volts = |s: &azel_plant::StribeckSide| StribeckVolts {
+        coulomb_v: s.coulomb_nm / rk,
+        static_v: s.static_nm / rk,
+        viscous_v_s_per_rad: s.viscous_nm_s_per_rad / rk,
+        stribeck_s_per_rad: s.stribeck_s_per_rad,
+    };
+    let (pos, neg) = (
+        volts(&axis.friction.positive),
+        volts(&axis.friction.negative),
+    );
+    for (g, v) in [
+        ("friction_comp.positive.static_v", pos.static_v),
+        ("friction_comp.negative.static_v", neg.static_v),
+    ] {
+        rec.rec(
+            g,
+            v,
+            "V",
+            "eq. (3) / (R K_tau): nominal static friction in volts (coulomb_v, viscous likewise)",
+            &[("R_K_tau_nm_per_v", rk)],
+            None,
+        );
+    }
+    let friction_comp = FrictionCompGains {
+        kp_v_s_per_rad: fcp.kp,
+        ki_v_per_rad: fcp.ki,
+        positive: pos,
+        negative: neg,
+        direction_rate_threshold_rad_s: t.friction_comp.direction_rate_threshold_rad_s,
+        direction_blend_v: t.friction_comp.direction_blend_v,
+        anti_windup: AntiWindup::ConditionalIntegration,
+    };
+
+    Ok(AxisDesign {
+        position,
+        cascade,
+        friction_comp,
+        checks: AxisChecks {
+            position_plant: pp,
+            velocity_plant: vp,
+            hunting,
+            fine_slip_damping,
+            fine_ki_routh_bound: routh,
+            fine_ki_limited,
+            inner_bandwidth_rad_s: wb,
+            outer_design: outer,
+            cascade_as_built,
+            standstill_ki_ratio,
+            friction_comp_design: fcp,
+        },
+    })
+}
