@@ -18,7 +18,7 @@ use std::time::Instant;
 use azel_plant::{BaseMotion, FrictionModel, PlatformParams, SensorParams};
 use azel_sim::run::integrator_for;
 use azel_sim::scenario::{CommandProfile, InitialState, OpenLoop, Scenario, SimulationSettings};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::Criterion;
 
 struct Counting;
 static ALLOCS: AtomicU64 = AtomicU64::new(0);
@@ -62,6 +62,7 @@ fn scenario(friction: FrictionModel) -> Scenario {
                 offset_v: 0.0,
             },
         }),
+        control: None,
     }
 }
 
@@ -102,5 +103,9 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group! { name = benches; config = Criterion::default().sample_size(10); targets = bench }
-criterion_main!(benches);
+fn main() {
+    // A hand-written main: `criterion_group!` generates undocumented items.
+    let mut c = Criterion::default().sample_size(10).configure_from_args();
+    bench(&mut c);
+    c.final_summary();
+}

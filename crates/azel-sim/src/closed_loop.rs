@@ -99,14 +99,27 @@ pub fn platform_config(
     Ok(cfg)
 }
 
-// PAPER-CONFIG
+/// Gains designed from the scenario's plant and gyro by the paper's formulas
+/// (`azel_design::design::paper_design`), with the scenario's inertial law.
 fn paper_config(
-    _scenario: &Scenario,
-    _control: &ControlConfig,
+    scenario: &Scenario,
+    control: &ControlConfig,
 ) -> Result<PlatformConfig<f64>, SimError> {
-    Err(SimError::Invalid {
-        field: "control.design".into(),
-        value: "paper".into(),
-        allowed: "explicit (the paper design lands with azel-design::design)".into(),
-    })
+    let design = azel_design::design::paper_design(
+        &scenario.plant,
+        &scenario.sensors.gyro,
+        &control.targets,
+    )
+    .map_err(|e| SimError::Invalid {
+        field: "control.targets".into(),
+        value: "design = \"paper\"".into(),
+        allowed: format!("targets and a plant the paper's formulas can design for ({e})"),
+    })?;
+    let law = match control.law {
+        InertialLawChoice::Cascade => azel_design::design::InertialChoice::Cascade,
+        InertialLawChoice::FrictionCompensation => {
+            azel_design::design::InertialChoice::FrictionCompensation
+        }
+    };
+    Ok(design.platform_config(law))
 }

@@ -409,11 +409,11 @@ impl Integrator {
     /// break away; a velocity sits past zero after another axis's event).
     fn apply_pending_events(&mut self, drive: [f64; 2]) {
         for axis in 0..2 {
-            if let Some((kind, g)) = self.event_value(axis, &self.y, drive) {
-                if g < 0.0 {
-                    self.stats.events += 1;
-                    self.apply_event(axis, kind, drive);
-                }
+            if let Some((kind, g)) = self.event_value(axis, &self.y, drive)
+                && g < 0.0
+            {
+                self.stats.events += 1;
+                self.apply_event(axis, kind, drive);
             }
         }
     }
@@ -428,8 +428,8 @@ impl Integrator {
         } else {
             GyroStep::new(&self.gyro_params, s)
         };
-        for i in 0..2 {
-            self.gyro[i].advance(&step, self.omega[i], omega1[i]);
+        for ((g, w0), w1) in self.gyro.iter_mut().zip(self.omega).zip(omega1) {
+            g.advance(&step, w0, w1);
         }
         self.y = y1;
         self.t = t_new;

@@ -57,20 +57,20 @@ fn hold_test(axis: usize, direction: f64, fraction: f64) -> (f64, AxisMode) {
 
 #[test]
 fn stiction_holds_just_below_breakaway_and_releases_just_above_on_both_sides() {
-    for axis in 0..2 {
+    for (axis, name) in AXIS_NAMES.iter().enumerate() {
         for direction in [1.0, -1.0] {
             let (q, mode) = hold_test(axis, direction, 0.999);
             assert!(
                 q.abs() < 1e-9,
                 "{} pushed {direction}: moved {q:e} rad below breakaway",
-                AXIS_NAMES[axis]
+                name
             );
             assert_eq!(mode, AxisMode::Stuck);
             let (q, mode) = hold_test(axis, direction, 1.001);
             assert!(
                 direction * q > 1e-3,
                 "{} pushed {direction}: did not break away above F_s (moved {q:e} rad)",
-                AXIS_NAMES[axis]
+                name
             );
             assert_eq!(mode, AxisMode::Sliding { direction });
         }

@@ -800,7 +800,7 @@ fn design_one_axis(
         threshold_hysteresis_rad_s: t.outer.threshold_hysteresis_rad_s,
         rate_limit_rad_s: rate_limit,
         outer_anti_windup: AntiWindup::ConditionalIntegration,
-        outer_integrator_form: IntegratorForm::GainInsideIntegral,
+        outer_integrator_form: IntegratorForm::GainOutsideIntegral,
     };
 
     // ---- Friction compensation: PI on (14) with the raw plant, static feed-forward.

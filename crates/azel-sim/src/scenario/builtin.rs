@@ -35,6 +35,14 @@ macro_rules! builtin {
             text: include_str!(concat!("../../../../scenarios/", $name, ".toml")),
         }
     };
+    ($dir:literal / $name:literal, $description:literal) => {
+        BuiltinScenario {
+            name: $name,
+            description: $description,
+            path: concat!("scenarios/", $dir, "/", $name, ".toml"),
+            text: include_str!(concat!("../../../../scenarios/", $dir, "/", $name, ".toml")),
+        }
+    };
 }
 
 static BUILTINS: &[BuiltinScenario] = &[
@@ -49,6 +57,22 @@ static BUILTINS: &[BuiltinScenario] = &[
     builtin!(
         "coasting-frictionless",
         "No friction, no command: the axes coast (energy and coupling check)"
+    ),
+    builtin!(
+        "paper" / "fig8-position-steps",
+        "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
+    ),
+    builtin!(
+        "paper" / "fig10-inertial-static",
+        "Figs. 10-11: cascade, zero inertial rate under base motion (15), static friction, 160 s"
+    ),
+    builtin!(
+        "paper" / "fig10-inertial-lugre",
+        "Figs. 10-11: cascade, zero inertial rate under base motion (15), lugre friction, 160 s"
+    ),
+    builtin!(
+        "paper" / "comparison-friction-comp-lugre",
+        "Comparison: single loop with static friction compensation on the LuGre plant, base motion (15)"
     ),
 ];
 

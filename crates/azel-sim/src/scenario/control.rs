@@ -191,7 +191,7 @@ pub struct RateSetpoints {
 
 /// Spec limits (the paper's, Section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct SpecLimits {
     /// Position precision: largest |error| in the precision window, mrad.
     pub position_precision_mrad: f64,
@@ -225,7 +225,9 @@ pub struct ControlConfig {
     /// Where the gains come from.
     #[serde(default)]
     pub design: DesignChoice,
-    // DESIGN-TARGETS-FIELD
+    /// Design targets for `design = "paper"` (defaults documented in `azel-design`).
+    #[serde(default)]
+    pub targets: azel_design::design::DesignTargets,
     /// Explicit gains for `design = "explicit"` (the controller's own configuration).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gains: Option<PlatformConfig<f64>>,
