@@ -53,6 +53,7 @@ use crate::error::DesignError;
 use crate::margins::{self, FreqGrid};
 use crate::paper::{self, GyroLoop, StictionSide};
 use crate::poly::Poly;
+use crate::tf::{DiscreteTf, Tf};
 
 /// Axis names in index order.
 pub const AXES: [&str; 2] = ["azimuth", "elevation"];
@@ -172,6 +173,29 @@ pub struct LoopCheck {
     pub delay_margin_s: f64,
 }
 
+/// Margins of a loop sampled at the controller rate (ZOH plant, forward-Euler
+/// PI, one-sample computational delay on the command), on a grid up to Nyquist.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SampledMargins {
+    /// Phase margin, degrees.
+    pub phase_margin_deg: f64,
+    /// Gain margin (ratio).
+    pub gain_margin: f64,
+    /// Delay margin, s.
+    pub delay_margin_s: f64,
+}
+
+impl SampledMargins {
+    fn of(l: impl Fn(f64) -> Complex<f64>, ts: f64) -> Result<Self, DesignError> {
+        let m = margins::margins(l, &FreqGrid::up_to_nyquist(1e-3, ts, 4000)?);
+        Ok(Self {
+            phase_margin_deg: m.phase_margin_deg(),
+            gain_margin: m.gain_margin_ratio(),
+            delay_margin_s: m.delay_margin_s,
+        })
+    }
+}
+
 /// Intermediate results of one axis, for reports and tests.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AxisChecks {
@@ -194,11 +218,16 @@ pub struct AxisChecks {
     pub outer_design: PiPoint,
     /// The cascade as built (exact inner closed loop) with the outer PI.
     pub cascade_as_built: LoopCheck,
+    /// The cascade sampled at `sample_time_s`: outer PI around the sampled inner
+    /// loop, exact ZOH of the tachometer and gyro paths.
+    pub cascade_sampled: SampledMargins,
     /// `m K_i / K_i,max`: the standstill gain relative to (14) (the axis is stuck
     /// there, so the linear model does not apply; reported, not limited).
     pub standstill_ki_ratio: f64,
     /// Friction-compensation PI on its design loop (14).
     pub friction_comp_design: PiPoint,
+    /// The friction-compensation loop sampled at `sample_time_s`.
+    pub friction_comp_sampled: SampledMargins,
 }
 
 /// The complete design of one axis.
@@ -419,6 +448,45 @@ impl CascadeModel {
             delay_margin_s: m.delay_margin_s,
         })
     }
+}
+
+impl CascadeModel {
+    /// Sampled cascade: `u = z^-1 C_i (r - y_tach)`, `r = C_o (0 - y_gyro)`, with the
+    /// exact ZOH of `u -> tach` and `u -> gyro`, so the outer loop broken at `r` is
+    /// `C_o z^-1 C_i P_gyro / (1 + z^-1 C_i P_tach)`.
+    fn sampled(&self, kp: f64, ki: f64, ts: f64) -> Result<SampledMargins, DesignError> {
+        let wg = self.omega_g;
+        let rate = Tf::from_desc(&[self.k], &[self.tau_s, 1.0])?;
+        let gyro = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * self.damping_g * wg, wg * wg])?;
+        let p_tach = rate.c2d_zoh(ts)?;
+        let p_gyro = rate.series(&gyro).c2d_zoh(ts)?;
+        let ci = DiscreteTf::pi_forward_euler(self.inner_kp, self.inner_ki, ts)?;
+        let co = DiscreteTf::pi_forward_euler(kp, ki, ts)?;
+        let d = DiscreteTf::delay(1, ts)?;
+        SampledMargins::of(
+            |w| {
+                let cid = ci.freq_response(w) * d.freq_response(w);
+                co.freq_response(w) * cid * p_gyro.freq_response(w)
+                    / (cid * p_tach.freq_response(w) + 1.0)
+            },
+            ts,
+        )
+    }
+}
+
+fn sampled_gyro_loop(
+    g: &GyroLoop,
+    kp: f64,
+    ki: f64,
+    ts: f64,
+) -> Result<SampledMargins, DesignError> {
+    let plant = g.plant_tf()?.c2d_zoh(ts)?;
+    let pi = DiscreteTf::pi_forward_euler(kp, ki, ts)?;
+    let d = DiscreteTf::delay(1, ts)?;
+    SampledMargins::of(
+        |w| pi.freq_response(w) * d.freq_response(w) * plant.freq_response(w),
+        ts,
+    )
 }
 
 fn stiction_sides(axis: &AxisParams) -> [StictionSide; 2] {
@@ -761,6 +829,9 @@ fn design_one_axis(
     let cascade_as_built = model
         .check(outer.kp, outer.ki)
         .map_err(step("cascade as built"))?;
+    let cascade_sampled = model
+        .sampled(outer.kp, outer.ki, ts)
+        .map_err(step("cascade sampled"))?;
     let mult = t.outer.standstill_ki_multiplier;
     let [v1, v2] = t.outer.schedule_speeds_rad_s;
     let schedule = KiSchedule::from_points(&[
@@ -832,6 +903,8 @@ fn design_one_axis(
         &fc_inputs,
         Some(format!("K_i/K_i,max = {:.4}", fcp.ki_ratio)),
     );
+    let friction_comp_sampled = sampled_gyro_loop(&g_fc, fcp.kp, fcp.ki, ts)
+        .map_err(step("friction compensation sampled"))?;
     let volts = |s: &azel_plant::StribeckSide| StribeckVolts {
         coulomb_v: s.coulomb_nm / rk,
         static_v: s.static_nm / rk,
@@ -865,6 +938,76 @@ fn design_one_axis(
         anti_windup: AntiWindup::ConditionalIntegration,
     };
 
+    let choice = "target choice (DesignTargets), used as given";
+    let same = "same as the small-reference gain (one design point, Fig. 7 large-reference region)";
+    let records: [(&'static str, f64, &'static str, &'static str); 12] = [
+        ("position.hysteresis", p.hysteresis, "1", choice),
+        ("position.bias_decay_s", p.bias_decay_s, "s", choice),
+        ("cascade.outer_kp_large", outer.kp, "1", same),
+        ("cascade.outer_ki_large_per_s", outer.ki, "1/s", same),
+        (
+            "cascade.large_threshold_rad_s",
+            t.outer.large_threshold_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "cascade.threshold_hysteresis_rad_s",
+            t.outer.threshold_hysteresis_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "friction_comp.direction_rate_threshold_rad_s",
+            t.friction_comp.direction_rate_threshold_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "friction_comp.direction_blend_v",
+            t.friction_comp.direction_blend_v,
+            "V",
+            choice,
+        ),
+        (
+            "friction_comp.positive.coulomb_v",
+            pos.coulomb_v,
+            "V",
+            "eq. (3) / (R K_tau): F_c+ / (R K_tau)",
+        ),
+        (
+            "friction_comp.negative.coulomb_v",
+            neg.coulomb_v,
+            "V",
+            "eq. (3) / (R K_tau): F_c- / (R K_tau)",
+        ),
+        (
+            "friction_comp.positive.viscous_v_s_per_rad",
+            pos.viscous_v_s_per_rad,
+            "V s/rad",
+            "eq. (3) / (R K_tau): F_v+ / (R K_tau)",
+        ),
+        (
+            "friction_comp.negative.viscous_v_s_per_rad",
+            neg.viscous_v_s_per_rad,
+            "V s/rad",
+            "eq. (3) / (R K_tau): F_v- / (R K_tau)",
+        ),
+    ];
+    for (gain, value, unit, formula) in records {
+        rec.rec(
+            gain,
+            value,
+            unit,
+            formula,
+            &[("R_K_tau_nm_per_v", rk)],
+            None,
+        );
+    }
+    rec.rec("anti_windup", 0.0, "-",
+        "position fine PID, cascade outer PI, friction compensation: conditional integration; cascade inner: back-calculation (above)",
+        &[], None);
+
     Ok(AxisDesign {
         position,
         cascade,
@@ -879,8 +1022,10 @@ fn design_one_axis(
             inner_bandwidth_rad_s: wb,
             outer_design: outer,
             cascade_as_built,
+            cascade_sampled,
             standstill_ki_ratio,
             friction_comp_design: fcp,
+            friction_comp_sampled,
         },
     })
 }

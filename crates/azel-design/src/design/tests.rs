@@ -150,6 +150,13 @@ fn outer_pi_inside_eq14_with_margin() {
         );
         assert!(a.checks.outer_design.ki_ratio < 1.0);
         assert!(a.checks.cascade_as_built.stable);
+        // Sampling and the computational delay cost margin, as NOTES.md warns.
+        let sampled = a.checks.cascade_sampled;
+        assert!(sampled.phase_margin_deg < a.checks.cascade_as_built.phase_margin_deg);
+        assert!(
+            sampled.phase_margin_deg > 0.0 && sampled.gain_margin > 1.0,
+            "{sampled:?}"
+        );
         // The same for the friction-compensation PI on the raw plant.
         let pp = a.checks.position_plant;
         let (kp, ki) = (a.friction_comp.kp_v_s_per_rad, a.friction_comp.ki_v_per_rad);
