@@ -37,7 +37,8 @@ mod targets;
 mod tests;
 
 pub use targets::{
-    DesignTargets, FrictionCompTargets, InnerTargets, OuterTargets, PositionTargets,
+    DesignTargets, FrictionCompTargets, InnerTargets, OuterDesignModel, OuterTargets,
+    PositionTargets,
 };
 
 use azel_control::{
@@ -53,7 +54,7 @@ use crate::error::DesignError;
 use crate::margins::{self, FreqGrid};
 use crate::paper::{self, GyroLoop, StictionSide};
 use crate::poly::Poly;
-use crate::tf::{DiscreteTf, Tf};
+use crate::tf::{DiscreteSs, DiscreteTf, Tf};
 
 /// Axis names in index order.
 pub const AXES: [&str; 2] = ["azimuth", "elevation"];
@@ -330,20 +331,27 @@ impl Recorder<'_> {
 /// the best `K_p` refines it. `None` if no `K_p` reaches the target.
 pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
     let grid = design_grid();
-    let ok = |kp: f64, ki: f64| {
+    search_pi_with(loop_, 60, &|kp, ki| {
         loop_.is_stable(kp, ki)
             && margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid).phase_margin_deg()
                 >= pm_target_deg
-    };
+    })
+}
+
+/// As [`search_pi`] with any admissibility test `ok(kp, ki)` (e.g. the margin of
+/// another model of the same loop), searched inside (14) of `loop_` on `n`
+/// values of `K_p`; the returned margins are those of `loop_`.
+pub fn search_pi_with(loop_: &GyroLoop, n: u32, ok: &dyn Fn(f64, f64) -> bool) -> Option<PiPoint> {
+    let grid = design_grid();
     let best_ki_at = |kp: f64| -> Option<f64> {
         let ki_max = loop_.ki_max(kp)?;
-        let mut lo = 1e-9 * ki_max;
+        let mut lo = 1e-6 * ki_max;
         if !ok(kp, lo) {
             return None;
         }
         let mut hi = ki_max;
         for _ in 0..60 {
-            if hi / lo - 1.0 < 1e-6 {
+            if hi / lo - 1.0 < 1e-5 {
                 break;
             }
             let mid = (lo * hi).sqrt();
@@ -356,7 +364,6 @@ pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
         Some(lo)
     };
     let (_, kp_hi) = loop_.kp_range();
-    let n = 60;
     let mut best: Option<(f64, f64)> = None;
     let scan = |kps: &mut dyn Iterator<Item = f64>, best: &mut Option<(f64, f64)>| {
         for kp in kps {
@@ -370,9 +377,9 @@ pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
     let step = kp_hi / f64::from(n + 1);
     scan(&mut (1..=n).map(|j| step * f64::from(j)), &mut best);
     let (kp0, _) = best?;
-    let fine = step / 20.0;
+    let fine = step / 10.0;
     scan(
-        &mut (-20..=20)
+        &mut (-10..=10)
             .map(|j| kp0 + fine * f64::from(j))
             .filter(|&kp| kp > 0.0 && kp < kp_hi),
         &mut best,
@@ -454,23 +461,45 @@ impl CascadeModel {
     /// Sampled cascade: `u = z^-1 C_i (r - y_tach)`, `r = C_o (0 - y_gyro)`, with the
     /// exact ZOH of `u -> tach` and `u -> gyro`, so the outer loop broken at `r` is
     /// `C_o z^-1 C_i P_gyro / (1 + z^-1 C_i P_tach)`.
-    fn sampled(&self, kp: f64, ki: f64, ts: f64) -> Result<SampledMargins, DesignError> {
+    fn sampled_parts(&self, ts: f64) -> Result<SampledCascade, DesignError> {
         let wg = self.omega_g;
         let rate = Tf::from_desc(&[self.k], &[self.tau_s, 1.0])?;
         let gyro = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * self.damping_g * wg, wg * wg])?;
-        let p_tach = rate.c2d_zoh(ts)?;
-        let p_gyro = rate.series(&gyro).c2d_zoh(ts)?;
-        let ci = DiscreteTf::pi_forward_euler(self.inner_kp, self.inner_ki, ts)?;
-        let co = DiscreteTf::pi_forward_euler(kp, ki, ts)?;
-        let d = DiscreteTf::delay(1, ts)?;
-        SampledMargins::of(
-            |w| {
-                let cid = ci.freq_response(w) * d.freq_response(w);
-                co.freq_response(w) * cid * p_gyro.freq_response(w)
-                    / (cid * p_tach.freq_response(w) + 1.0)
-            },
+        Ok(SampledCascade {
+            p_tach: rate.c2d_zoh(ts)?,
+            p_gyro: rate.series(&gyro).c2d_zoh(ts)?,
+            ci: DiscreteTf::pi_forward_euler(self.inner_kp, self.inner_ki, ts)?,
+            delay: DiscreteTf::delay(1, ts)?,
             ts,
-        )
+        })
+    }
+
+    fn sampled(&self, kp: f64, ki: f64, ts: f64) -> Result<SampledMargins, DesignError> {
+        let parts = self.sampled_parts(ts)?;
+        SampledMargins::of(|w| parts.outer_loop(kp, ki, w), ts)
+    }
+
+    fn is_stable(&self, kp: f64, ki: f64) -> bool {
+        self.char_poly(kp, ki)
+            .roots()
+            .is_ok_and(|r| r.iter().all(|z| z.re < 0.0))
+    }
+}
+
+struct SampledCascade {
+    p_tach: DiscreteSs,
+    p_gyro: DiscreteSs,
+    ci: DiscreteTf,
+    delay: DiscreteTf,
+    ts: f64,
+}
+
+impl SampledCascade {
+    fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
+        let z1 = Complex::from_polar(1.0, w * self.ts);
+        let co = Complex::new(kp, 0.0) + ki * self.ts / (z1 - 1.0);
+        let cid = self.ci.freq_response(w) * self.delay.freq_response(w);
+        co * cid * self.p_gyro.freq_response(w) / (cid * self.p_tach.freq_response(w) + 1.0)
     }
 }
 
@@ -801,7 +830,25 @@ fn design_one_axis(
     let g_outer = GyroLoop::new(wb, wb, gyro.natural_frequency_rad_s(), gyro.damping)
         .map_err(step("outer loop model"))?;
     let pm_o = t.outer.phase_margin_deg;
-    let outer = search_pi(&g_outer, pm_o).ok_or(PaperDesignError::NoFeasiblePi {
+    let coarse = FreqGrid::log(1e-2, 1e4, 1000).map_err(step("outer search grid"))?;
+    let outer = match t.outer.design_model {
+        OuterDesignModel::FirstOrderLag => search_pi(&g_outer, pm_o),
+        OuterDesignModel::AsBuilt => search_pi_with(&g_outer, 30, &|kp, ki| {
+            model.is_stable(kp, ki)
+                && margins::margins(|w| model.outer_loop(kp, ki, w), &coarse).phase_margin_deg()
+                    >= pm_o
+        }),
+        OuterDesignModel::Sampled => {
+            let parts = model.sampled_parts(ts).map_err(step("cascade sampled"))?;
+            let grid = FreqGrid::up_to_nyquist(1e-2, ts, 1000).map_err(step("cascade sampled"))?;
+            search_pi_with(&g_outer, 30, &|kp, ki| {
+                model.is_stable(kp, ki)
+                    && margins::margins(|w| parts.outer_loop(kp, ki, w), &grid).phase_margin_deg()
+                        >= pm_o
+            })
+        }
+    }
+    .ok_or(PaperDesignError::NoFeasiblePi {
         axis: name,
         loop_name: "outer loop",
         target_deg: pm_o,
@@ -816,13 +863,17 @@ fn design_one_axis(
         ("ki_max_eq14", outer.ki_max),
     ];
     rec.rec("cascade.outer_kp_small", outer.kp, "1",
-        "eq. (14) model K_eq/(s + a_eq) x gyro (4): the K_p whose largest K_i with PM >= target is largest",
+        match t.outer.design_model {
+            OuterDesignModel::FirstOrderLag => "eq. (14) model K_eq/(s + a_eq) x gyro (4), K_eq = a_eq = w_b: the K_p whose largest K_i with PM >= target is largest",
+            OuterDesignModel::AsBuilt => "inside eq. (14) of K_eq/(s + a_eq) x gyro, PM >= target on the exact closed inner loop x gyro: the K_p with the largest K_i",
+            OuterDesignModel::Sampled => "inside eq. (14) of K_eq/(s + a_eq) x gyro, PM >= target on the sampled cascade (ZOH, Euler PIs, 1-sample delay): the K_p with the largest K_i",
+        },
         &outer_inputs, None);
     rec.rec(
         "cascade.outer_ki (schedule base)",
         outer.ki,
         "1/s",
-        "largest K_i with PM >= target (bisection at K_p), inside (14)",
+        "largest K_i with PM >= target on the chosen model (bisection at K_p), inside (14)",
         &outer_inputs,
         Some(format!("K_i/K_i,max = {:.4}", outer.ki_ratio)),
     );

@@ -112,6 +112,23 @@ pub struct OuterTargets {
     pub large_threshold_rad_s: f64,
     /// Hysteresis of that threshold, rad/s (0.01).
     pub threshold_hysteresis_rad_s: f64,
+    /// On which loop the phase-margin target is imposed (default: the paper's model).
+    pub design_model: OuterDesignModel,
+}
+
+/// The loop on which the outer PI's phase-margin target is imposed. The search
+/// space is always inside (14) of the paper's model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum OuterDesignModel {
+    /// The paper's (14) model: inner loop read as `w_b/(s + w_b)`, times the gyro.
+    #[default]
+    FirstOrderLag,
+    /// Outer PI around the exact (continuous) closed inner loop and the gyro.
+    AsBuilt,
+    /// The cascade sampled at `sample_time_s` (ZOH, forward-Euler PIs,
+    /// one-sample delay), plus continuous as-built stability.
+    Sampled,
 }
 
 impl Default for OuterTargets {
@@ -122,6 +139,7 @@ impl Default for OuterTargets {
             schedule_speeds_rad_s: [1e-3, 5e-3],
             large_threshold_rad_s: 0.05,
             threshold_hysteresis_rad_s: 0.01,
+            design_model: OuterDesignModel::FirstOrderLag,
         }
     }
 }

@@ -242,3 +242,41 @@ fn targets_round_trip_and_refuse_unknown_fields() {
     assert_eq!(partial.sample_time_s, 1e-3);
     assert!(serde_json::from_str::<DesignTargets>(r#"{"position": {"rise": 0.2}}"#).is_err());
 }
+
+/// With the target imposed on the loop as built (continuous) or sampled, the
+/// margin reported for that loop meets it, the point stays inside (14), and the
+/// paper's-model design (default) has less margin on those loops.
+#[test]
+fn outer_design_on_as_built_and_sampled_loops() {
+    let plant = PlatformParams::paper(FrictionModel::Static);
+    let gyro = GyroParams::default();
+    let (_, _, _, paper_d) = paper();
+    for model in [OuterDesignModel::AsBuilt, OuterDesignModel::Sampled] {
+        let mut t = DesignTargets::default();
+        t.outer.design_model = model;
+        let d = paper_design(&plant, &gyro, &t).unwrap();
+        for (a, p) in d.axes.iter().zip(&paper_d.axes) {
+            let c = &a.checks;
+            eprintln!(
+                "{model:?}: outer kp {:.6} ki {:.6} (ki/ki_max {:.4}); as built PM {:.2} deg GM {:.3}; sampled PM {:.2} deg GM {:.3}",
+                a.cascade.outer_kp_small,
+                a.cascade.outer_ki_large_per_s,
+                c.outer_design.ki_ratio,
+                c.cascade_as_built.phase_margin_deg,
+                c.cascade_as_built.gain_margin,
+                c.cascade_sampled.phase_margin_deg,
+                c.cascade_sampled.gain_margin
+            );
+            let got = match model {
+                OuterDesignModel::AsBuilt => c.cascade_as_built.phase_margin_deg,
+                _ => c.cascade_sampled.phase_margin_deg,
+            };
+            // The search used a coarser grid than the reported check.
+            assert!(got >= t.outer.phase_margin_deg - 0.5, "{model:?}: PM {got}");
+            assert!(c.cascade_as_built.stable);
+            assert!(c.outer_design.ki_ratio < 1.0);
+            assert!(a.cascade.outer_ki_large_per_s < p.cascade.outer_ki_large_per_s);
+        }
+        PlatformController::new(d.platform_config(InertialChoice::Cascade)).unwrap();
+    }
+}
