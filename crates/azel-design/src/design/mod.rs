@@ -207,6 +207,14 @@ pub struct AxisChecks {
     /// Predicted hunting per direction `[positive, negative]` with the fine gains
     /// (`None` for a direction without stiction drop, `F_s <= F_c`).
     pub hunting: [Option<paper::HuntingEstimate>; 2],
+    /// The coarse PD sampled at `sample_time_s` (loop broken at the command:
+    /// `z^-1 (K_p P_angle + K_d P_rate)`, exact ZOH of `K/(s(s+a))` and `K/(s+a)`).
+    pub pd_sampled: SampledMargins,
+    /// The fine PID sampled likewise, `z^-1 ((K_p + K_i T/(z-1)) P_angle + K_d P_rate)`
+    /// (linear plant: the axis slipping, no stiction). Conditionally stable: its
+    /// gain margin can be a lower one (< 1; equal to `fine_routh_fraction` when
+    /// `K_i` is Routh-limited).
+    pub fine_sampled: SampledMargins,
     /// Slip damping ratio achieved with the fine `K_d` (>= target if `K_d` clipped at 0).
     pub fine_slip_damping: f64,
     /// Routh bound `K_p (a + K K_d)` of the fine PID, V/(rad s).
@@ -503,6 +511,34 @@ impl SampledCascade {
     }
 }
 
+/// Sampled position loops (see [`AxisChecks::pd_sampled`]).
+fn sampled_position_loop(
+    pp: &paper::PositionPlant,
+    g: &PositionGains<f64>,
+    fine: bool,
+    ts: f64,
+) -> Result<SampledMargins, DesignError> {
+    let angle = Tf::from_desc(&[pp.k], &[1.0, pp.a, 0.0])?.c2d_zoh(ts)?;
+    let rate = Tf::from_desc(&[pp.k], &[1.0, pp.a])?.c2d_zoh(ts)?;
+    let (kp, ki, kd) = if fine {
+        (
+            g.kp_fine_v_per_rad,
+            g.ki_fine_v_per_rad_s,
+            g.kd_fine_v_s_per_rad,
+        )
+    } else {
+        (g.kp_v_per_rad, 0.0, g.kd_v_s_per_rad)
+    };
+    SampledMargins::of(
+        |w| {
+            let z = Complex::from_polar(1.0, w * ts);
+            let c = Complex::new(kp, 0.0) + ki * ts / (z - 1.0);
+            (c * angle.freq_response(w) + kd * rate.freq_response(w)) / z
+        },
+        ts,
+    )
+}
+
 fn sampled_gyro_loop(
     g: &GyroLoop,
     kp: f64,
@@ -748,6 +784,7 @@ fn design_one_axis(
         &[("w_n_rad_s", wn), ("e_lim_rad", e_lim)],
         None,
     );
+    let ts = t.sample_time_s;
     let position = PositionGains {
         kp_v_per_rad: kp,
         kd_v_s_per_rad: kd,
@@ -760,6 +797,11 @@ fn design_one_axis(
         bias_decay_s: p.bias_decay_s,
         anti_windup: AntiWindup::ConditionalIntegration,
     };
+
+    let pd_sampled =
+        sampled_position_loop(&pp, &position, false, ts).map_err(step("position PD sampled"))?;
+    let fine_sampled = sampled_position_loop(&pp, &position, true, ts)
+        .map_err(step("position fine PID sampled"))?;
 
     // ---- Cascade: inner PI (12)-(13).
     let vp = paper::velocity_plant(r, kt, j_max, fv).map_err(step("velocity plant"))?;
@@ -787,7 +829,6 @@ fn design_one_axis(
         &[("w_o_rad_s", w_o), ("tau_s", vp.tau_s), ("K", vp.k)],
         None,
     );
-    let ts = t.sample_time_s;
     let kt_raw = inner.ki / inner.kp.max(f64::MIN_POSITIVE);
     let kt_aw = kt_raw.min(1.0 / ts);
     rec.rec(
@@ -1067,6 +1108,8 @@ fn design_one_axis(
             position_plant: pp,
             velocity_plant: vp,
             hunting,
+            pd_sampled,
+            fine_sampled,
             fine_slip_damping,
             fine_ki_routh_bound: routh,
             fine_ki_limited,

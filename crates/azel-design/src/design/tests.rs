@@ -109,6 +109,13 @@ fn fine_hunting_amplitude_within_margin() {
             let amp = (1.0 + m) * (s.static_nm - s.coulomb_nm) / (2.0 * rk * g.kp_fine_v_per_rad);
             assert!(amp <= bound * (1.0 + 1e-12), "amplitude {amp} > {bound}");
         }
+        // Both position loops keep a usable margin when sampled at 1 kHz.
+        // The fine PID around K/(s(s+a)) is conditionally stable: its gain margin
+        // may be a *lower* one (< 1, = the Routh fraction when K_i is Routh-limited).
+        for m in [a.checks.pd_sampled, a.checks.fine_sampled] {
+            let gm_db = 20.0 * m.gain_margin.log10();
+            assert!(m.phase_margin_deg > 30.0 && gm_db.abs() > 5.0, "{m:?}");
+        }
         // Fine PID inside the 3rd-order Routh bound.
         let pp = a.checks.position_plant;
         assert!(
