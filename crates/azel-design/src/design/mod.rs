@@ -28,9 +28,49 @@
 //!   `a = F_v,min/J_max`; feed-forward = the nominal static friction model
 //!   divided by `R K_tau`.
 //!
-//! All of this is continuous-time, as in the paper; `NOTES.md` warns that the
-//! sampled loop has less margin, which the caller should check on the
-//! discrete loop (`tf::DiscreteTf`).
+//! The paper designs in continuous time; `NOTES.md` warns that the sampled
+//! loop has less margin. Every loop is therefore also checked sampled at
+//! `sample_time_s` (exact ZOH of the plant paths, forward-Euler PIs, one
+//! sample of computational delay) and the margins are reported in
+//! [`AxisChecks`]. For the paper's platform with the default targets the
+//! outer loop designed on the paper's model (50 deg there) keeps only about
+//! 25 deg as built and 9 deg sampled: `outer.design_model = "sampled"` imposes
+//! the target on the sampled cascade instead (`tests::outer_design_on_as_built_and_sampled_loops`).
+//!
+//! # Choices the paper leaves open (each configurable or documented here)
+//!
+//! - Fine `K_i`: the period target of (11) is met in *both* directions (the
+//!   larger of the two `K_i`), then limited to `fine_routh_fraction` of the
+//!   Routh bound; at 0.5 the sampled fine loop has a lower gain margin of 0.5
+//!   (6 dB) when the limit is active.
+//! - Fine `K_d`: for the slip damping ratio with the *least* viscous friction
+//!   and the largest inertia (worst damping); clipped at 0 if friction alone suffices.
+//! - Inner anti-windup: back-calculation with `k_t = K_i/K_p = 1/T_i` (the
+//!   usual `1/T_i`-order choice for a PI), at most `1/T_s`.
+//! - Outer schedule: the standstill `m K_i` is reported relative to (14)
+//!   ([`AxisChecks::standstill_ki_ratio`]) but not limited: the axis is stuck
+//!   there and the linear model does not hold.
+//!
+//! # Example
+//!
+//! ```
+//! use azel_design::design::{paper_design, DesignTargets, InertialChoice};
+//! use azel_plant::{sensors::GyroParams, FrictionModel, PlatformParams};
+//!
+//! let plant = PlatformParams::paper(FrictionModel::Static);
+//! let d = paper_design(&plant, &GyroParams::default(), &DesignTargets::default())?;
+//! let az = &d.axes[0];
+//! assert!(az.checks.cascade_as_built.stable);
+//! // Every gain explains itself:
+//! let kd = d.provenance.iter().find(|p| p.gain == "position.kd_v_s_per_rad").unwrap();
+//! assert!(kd.formula.starts_with("eq. (9)"));
+//! let config = d.platform_config(InertialChoice::Cascade);
+//! azel_control::PlatformController::new(config).expect("azel-control accepts the design");
+//! # Ok::<(), azel_design::design::PaperDesignError>(())
+//! ```
+//!
+//! Cost: one design of both axes takes about 1 s in a debug build (the PI
+//! searches dominate; `cargo test -p azel-design design::`).
 
 mod targets;
 #[cfg(test)]

@@ -188,7 +188,17 @@ fn controllers_accept_the_design() {
         InertialChoice::Cascade,
         InertialChoice::FrictionCompensation,
     ] {
-        PlatformController::new(d.platform_config(law)).expect("azel-control accepts the design");
+        let mut c = PlatformController::new(d.platform_config(law))
+            .expect("azel-control accepts the design");
+        let meas = azel_control::Measurements {
+            encoder_rad: [0.0; 2],
+            tach_rad_s: [0.0; 2],
+            gyro_rad_s: [1e-3, -1e-3],
+        };
+        for _ in 0..10 {
+            let u = c.step(&meas, &azel_control::Setpoint::InertialRate([0.0; 2]));
+            assert!(u.iter().all(|v| v.is_finite()) && !c.last_step_faulted());
+        }
     }
 }
 
