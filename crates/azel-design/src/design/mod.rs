@@ -28,16 +28,57 @@
 //!   `a = F_v,min/J_max`; feed-forward = the nominal static friction model
 //!   divided by `R K_tau`.
 //!
-//! All of this is continuous-time, as in the paper; `NOTES.md` warns that the
-//! sampled loop has less margin, which the caller should check on the
-//! discrete loop (`tf::DiscreteTf`).
+//! The paper designs in continuous time; `NOTES.md` warns that the sampled
+//! loop has less margin. Every loop is therefore also checked sampled at
+//! `sample_time_s` (exact ZOH of the plant paths, forward-Euler PIs, one
+//! sample of computational delay) and the margins are reported in
+//! [`AxisChecks`]. For the paper's platform with the default targets the
+//! outer loop designed on the paper's model (50 deg there) keeps only about
+//! 25 deg as built and 9 deg sampled: `outer.design_model = "sampled"` imposes
+//! the target on the sampled cascade instead (`tests::outer_design_on_as_built_and_sampled_loops`).
+//!
+//! # Choices the paper leaves open (each configurable or documented here)
+//!
+//! - Fine `K_i`: the period target of (11) is met in *both* directions (the
+//!   larger of the two `K_i`), then limited to `fine_routh_fraction` of the
+//!   Routh bound; at 0.5 the sampled fine loop has a lower gain margin of 0.5
+//!   (6 dB) when the limit is active.
+//! - Fine `K_d`: for the slip damping ratio with the *least* viscous friction
+//!   and the largest inertia (worst damping); clipped at 0 if friction alone suffices.
+//! - Inner anti-windup: back-calculation with `k_t = K_i/K_p = 1/T_i` (the
+//!   usual `1/T_i`-order choice for a PI), at most `1/T_s`.
+//! - Outer schedule: the standstill `m K_i` is reported relative to (14)
+//!   ([`AxisChecks::standstill_ki_ratio`]) but not limited: the axis is stuck
+//!   there and the linear model does not hold.
+//!
+//! # Example
+//!
+//! ```
+//! use azel_design::design::{paper_design, DesignTargets, InertialChoice};
+//! use azel_plant::{sensors::GyroParams, FrictionModel, PlatformParams};
+//!
+//! let plant = PlatformParams::paper(FrictionModel::Static);
+//! let d = paper_design(&plant, &GyroParams::default(), &DesignTargets::default())?;
+//! let az = &d.axes[0];
+//! assert!(az.checks.cascade_as_built.stable);
+//! // Every gain explains itself:
+//! let kd = d.provenance.iter().find(|p| p.gain == "position.kd_v_s_per_rad").unwrap();
+//! assert!(kd.formula.starts_with("eq. (9)"));
+//! let config = d.platform_config(InertialChoice::Cascade);
+//! azel_control::PlatformController::new(config).expect("azel-control accepts the design");
+//! # Ok::<(), azel_design::design::PaperDesignError>(())
+//! ```
+//!
+//! Cost: one design of both axes takes about 1 s in a debug build (the PI
+//! searches dominate; `cargo test -p azel-design design::`).
 
 mod targets;
 #[cfg(test)]
 mod tests;
 
 pub use targets::{
-    DesignTargets, FrictionCompTargets, InnerTargets, OuterTargets, PositionTargets,
+    DesignTargets, FrictionCompTargets, InnerTargets, OuterDesignModel, OuterTargets,
+    PositionTargets,
 };
 
 use azel_control::{
@@ -53,6 +94,7 @@ use crate::error::DesignError;
 use crate::margins::{self, FreqGrid};
 use crate::paper::{self, GyroLoop, StictionSide};
 use crate::poly::Poly;
+use crate::tf::{DiscreteSs, DiscreteTf, Tf};
 
 /// Axis names in index order.
 pub const AXES: [&str; 2] = ["azimuth", "elevation"];
@@ -172,6 +214,29 @@ pub struct LoopCheck {
     pub delay_margin_s: f64,
 }
 
+/// Margins of a loop sampled at the controller rate (ZOH plant, forward-Euler
+/// PI, one-sample computational delay on the command), on a grid up to Nyquist.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SampledMargins {
+    /// Phase margin, degrees.
+    pub phase_margin_deg: f64,
+    /// Gain margin (ratio).
+    pub gain_margin: f64,
+    /// Delay margin, s.
+    pub delay_margin_s: f64,
+}
+
+impl SampledMargins {
+    fn of(l: impl Fn(f64) -> Complex<f64>, ts: f64) -> Result<Self, DesignError> {
+        let m = margins::margins(l, &FreqGrid::up_to_nyquist(1e-3, ts, 4000)?);
+        Ok(Self {
+            phase_margin_deg: m.phase_margin_deg(),
+            gain_margin: m.gain_margin_ratio(),
+            delay_margin_s: m.delay_margin_s,
+        })
+    }
+}
+
 /// Intermediate results of one axis, for reports and tests.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AxisChecks {
@@ -182,6 +247,14 @@ pub struct AxisChecks {
     /// Predicted hunting per direction `[positive, negative]` with the fine gains
     /// (`None` for a direction without stiction drop, `F_s <= F_c`).
     pub hunting: [Option<paper::HuntingEstimate>; 2],
+    /// The coarse PD sampled at `sample_time_s` (loop broken at the command:
+    /// `z^-1 (K_p P_angle + K_d P_rate)`, exact ZOH of `K/(s(s+a))` and `K/(s+a)`).
+    pub pd_sampled: SampledMargins,
+    /// The fine PID sampled likewise, `z^-1 ((K_p + K_i T/(z-1)) P_angle + K_d P_rate)`
+    /// (linear plant: the axis slipping, no stiction). Conditionally stable: its
+    /// gain margin can be a lower one (< 1; equal to `fine_routh_fraction` when
+    /// `K_i` is Routh-limited).
+    pub fine_sampled: SampledMargins,
     /// Slip damping ratio achieved with the fine `K_d` (>= target if `K_d` clipped at 0).
     pub fine_slip_damping: f64,
     /// Routh bound `K_p (a + K K_d)` of the fine PID, V/(rad s).
@@ -194,11 +267,16 @@ pub struct AxisChecks {
     pub outer_design: PiPoint,
     /// The cascade as built (exact inner closed loop) with the outer PI.
     pub cascade_as_built: LoopCheck,
+    /// The cascade sampled at `sample_time_s`: outer PI around the sampled inner
+    /// loop, exact ZOH of the tachometer and gyro paths.
+    pub cascade_sampled: SampledMargins,
     /// `m K_i / K_i,max`: the standstill gain relative to (14) (the axis is stuck
     /// there, so the linear model does not apply; reported, not limited).
     pub standstill_ki_ratio: f64,
     /// Friction-compensation PI on its design loop (14).
     pub friction_comp_design: PiPoint,
+    /// The friction-compensation loop sampled at `sample_time_s`.
+    pub friction_comp_sampled: SampledMargins,
 }
 
 /// The complete design of one axis.
@@ -301,20 +379,27 @@ impl Recorder<'_> {
 /// the best `K_p` refines it. `None` if no `K_p` reaches the target.
 pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
     let grid = design_grid();
-    let ok = |kp: f64, ki: f64| {
+    search_pi_with(loop_, 60, &|kp, ki| {
         loop_.is_stable(kp, ki)
             && margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid).phase_margin_deg()
                 >= pm_target_deg
-    };
+    })
+}
+
+/// As [`search_pi`] with any admissibility test `ok(kp, ki)` (e.g. the margin of
+/// another model of the same loop), searched inside (14) of `loop_` on `n`
+/// values of `K_p`; the returned margins are those of `loop_`.
+pub fn search_pi_with(loop_: &GyroLoop, n: u32, ok: &dyn Fn(f64, f64) -> bool) -> Option<PiPoint> {
+    let grid = design_grid();
     let best_ki_at = |kp: f64| -> Option<f64> {
         let ki_max = loop_.ki_max(kp)?;
-        let mut lo = 1e-9 * ki_max;
+        let mut lo = 1e-6 * ki_max;
         if !ok(kp, lo) {
             return None;
         }
         let mut hi = ki_max;
         for _ in 0..60 {
-            if hi / lo - 1.0 < 1e-6 {
+            if hi / lo - 1.0 < 1e-5 {
                 break;
             }
             let mid = (lo * hi).sqrt();
@@ -327,7 +412,6 @@ pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
         Some(lo)
     };
     let (_, kp_hi) = loop_.kp_range();
-    let n = 60;
     let mut best: Option<(f64, f64)> = None;
     let scan = |kps: &mut dyn Iterator<Item = f64>, best: &mut Option<(f64, f64)>| {
         for kp in kps {
@@ -341,9 +425,9 @@ pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
     let step = kp_hi / f64::from(n + 1);
     scan(&mut (1..=n).map(|j| step * f64::from(j)), &mut best);
     let (kp0, _) = best?;
-    let fine = step / 20.0;
+    let fine = step / 10.0;
     scan(
-        &mut (-20..=20)
+        &mut (-10..=10)
             .map(|j| kp0 + fine * f64::from(j))
             .filter(|&kp| kp > 0.0 && kp < kp_hi),
         &mut best,
@@ -419,6 +503,95 @@ impl CascadeModel {
             delay_margin_s: m.delay_margin_s,
         })
     }
+}
+
+impl CascadeModel {
+    /// Sampled cascade: `u = z^-1 C_i (r - y_tach)`, `r = C_o (0 - y_gyro)`, with the
+    /// exact ZOH of `u -> tach` and `u -> gyro`, so the outer loop broken at `r` is
+    /// `C_o z^-1 C_i P_gyro / (1 + z^-1 C_i P_tach)`.
+    fn sampled_parts(&self, ts: f64) -> Result<SampledCascade, DesignError> {
+        let wg = self.omega_g;
+        let rate = Tf::from_desc(&[self.k], &[self.tau_s, 1.0])?;
+        let gyro = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * self.damping_g * wg, wg * wg])?;
+        Ok(SampledCascade {
+            p_tach: rate.c2d_zoh(ts)?,
+            p_gyro: rate.series(&gyro).c2d_zoh(ts)?,
+            ci: DiscreteTf::pi_forward_euler(self.inner_kp, self.inner_ki, ts)?,
+            delay: DiscreteTf::delay(1, ts)?,
+            ts,
+        })
+    }
+
+    fn sampled(&self, kp: f64, ki: f64, ts: f64) -> Result<SampledMargins, DesignError> {
+        let parts = self.sampled_parts(ts)?;
+        SampledMargins::of(|w| parts.outer_loop(kp, ki, w), ts)
+    }
+
+    fn is_stable(&self, kp: f64, ki: f64) -> bool {
+        self.char_poly(kp, ki)
+            .roots()
+            .is_ok_and(|r| r.iter().all(|z| z.re < 0.0))
+    }
+}
+
+struct SampledCascade {
+    p_tach: DiscreteSs,
+    p_gyro: DiscreteSs,
+    ci: DiscreteTf,
+    delay: DiscreteTf,
+    ts: f64,
+}
+
+impl SampledCascade {
+    fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
+        let z1 = Complex::from_polar(1.0, w * self.ts);
+        let co = Complex::new(kp, 0.0) + ki * self.ts / (z1 - 1.0);
+        let cid = self.ci.freq_response(w) * self.delay.freq_response(w);
+        co * cid * self.p_gyro.freq_response(w) / (cid * self.p_tach.freq_response(w) + 1.0)
+    }
+}
+
+/// Sampled position loops (see [`AxisChecks::pd_sampled`]).
+fn sampled_position_loop(
+    pp: &paper::PositionPlant,
+    g: &PositionGains<f64>,
+    fine: bool,
+    ts: f64,
+) -> Result<SampledMargins, DesignError> {
+    let angle = Tf::from_desc(&[pp.k], &[1.0, pp.a, 0.0])?.c2d_zoh(ts)?;
+    let rate = Tf::from_desc(&[pp.k], &[1.0, pp.a])?.c2d_zoh(ts)?;
+    let (kp, ki, kd) = if fine {
+        (
+            g.kp_fine_v_per_rad,
+            g.ki_fine_v_per_rad_s,
+            g.kd_fine_v_s_per_rad,
+        )
+    } else {
+        (g.kp_v_per_rad, 0.0, g.kd_v_s_per_rad)
+    };
+    SampledMargins::of(
+        |w| {
+            let z = Complex::from_polar(1.0, w * ts);
+            let c = Complex::new(kp, 0.0) + ki * ts / (z - 1.0);
+            (c * angle.freq_response(w) + kd * rate.freq_response(w)) / z
+        },
+        ts,
+    )
+}
+
+fn sampled_gyro_loop(
+    g: &GyroLoop,
+    kp: f64,
+    ki: f64,
+    ts: f64,
+) -> Result<SampledMargins, DesignError> {
+    let plant = g.plant_tf()?.c2d_zoh(ts)?;
+    let pi = DiscreteTf::pi_forward_euler(kp, ki, ts)?;
+    let d = DiscreteTf::delay(1, ts)?;
+    SampledMargins::of(
+        |w| pi.freq_response(w) * d.freq_response(w) * plant.freq_response(w),
+        ts,
+    )
 }
 
 fn stiction_sides(axis: &AxisParams) -> [StictionSide; 2] {
@@ -651,6 +824,7 @@ fn design_one_axis(
         &[("w_n_rad_s", wn), ("e_lim_rad", e_lim)],
         None,
     );
+    let ts = t.sample_time_s;
     let position = PositionGains {
         kp_v_per_rad: kp,
         kd_v_s_per_rad: kd,
@@ -663,6 +837,11 @@ fn design_one_axis(
         bias_decay_s: p.bias_decay_s,
         anti_windup: AntiWindup::ConditionalIntegration,
     };
+
+    let pd_sampled =
+        sampled_position_loop(&pp, &position, false, ts).map_err(step("position PD sampled"))?;
+    let fine_sampled = sampled_position_loop(&pp, &position, true, ts)
+        .map_err(step("position fine PID sampled"))?;
 
     // ---- Cascade: inner PI (12)-(13).
     let vp = paper::velocity_plant(r, kt, j_max, fv).map_err(step("velocity plant"))?;
@@ -690,7 +869,6 @@ fn design_one_axis(
         &[("w_o_rad_s", w_o), ("tau_s", vp.tau_s), ("K", vp.k)],
         None,
     );
-    let ts = t.sample_time_s;
     let kt_raw = inner.ki / inner.kp.max(f64::MIN_POSITIVE);
     let kt_aw = kt_raw.min(1.0 / ts);
     rec.rec(
@@ -733,7 +911,25 @@ fn design_one_axis(
     let g_outer = GyroLoop::new(wb, wb, gyro.natural_frequency_rad_s(), gyro.damping)
         .map_err(step("outer loop model"))?;
     let pm_o = t.outer.phase_margin_deg;
-    let outer = search_pi(&g_outer, pm_o).ok_or(PaperDesignError::NoFeasiblePi {
+    let coarse = FreqGrid::log(1e-2, 1e4, 1000).map_err(step("outer search grid"))?;
+    let outer = match t.outer.design_model {
+        OuterDesignModel::FirstOrderLag => search_pi(&g_outer, pm_o),
+        OuterDesignModel::AsBuilt => search_pi_with(&g_outer, 30, &|kp, ki| {
+            model.is_stable(kp, ki)
+                && margins::margins(|w| model.outer_loop(kp, ki, w), &coarse).phase_margin_deg()
+                    >= pm_o
+        }),
+        OuterDesignModel::Sampled => {
+            let parts = model.sampled_parts(ts).map_err(step("cascade sampled"))?;
+            let grid = FreqGrid::up_to_nyquist(1e-2, ts, 1000).map_err(step("cascade sampled"))?;
+            search_pi_with(&g_outer, 30, &|kp, ki| {
+                model.is_stable(kp, ki)
+                    && margins::margins(|w| parts.outer_loop(kp, ki, w), &grid).phase_margin_deg()
+                        >= pm_o
+            })
+        }
+    }
+    .ok_or(PaperDesignError::NoFeasiblePi {
         axis: name,
         loop_name: "outer loop",
         target_deg: pm_o,
@@ -748,19 +944,26 @@ fn design_one_axis(
         ("ki_max_eq14", outer.ki_max),
     ];
     rec.rec("cascade.outer_kp_small", outer.kp, "1",
-        "eq. (14) model K_eq/(s + a_eq) x gyro (4): the K_p whose largest K_i with PM >= target is largest",
+        match t.outer.design_model {
+            OuterDesignModel::FirstOrderLag => "eq. (14) model K_eq/(s + a_eq) x gyro (4), K_eq = a_eq = w_b: the K_p whose largest K_i with PM >= target is largest",
+            OuterDesignModel::AsBuilt => "inside eq. (14) of K_eq/(s + a_eq) x gyro, PM >= target on the exact closed inner loop x gyro: the K_p with the largest K_i",
+            OuterDesignModel::Sampled => "inside eq. (14) of K_eq/(s + a_eq) x gyro, PM >= target on the sampled cascade (ZOH, Euler PIs, 1-sample delay): the K_p with the largest K_i",
+        },
         &outer_inputs, None);
     rec.rec(
         "cascade.outer_ki (schedule base)",
         outer.ki,
         "1/s",
-        "largest K_i with PM >= target (bisection at K_p), inside (14)",
+        "largest K_i with PM >= target on the chosen model (bisection at K_p), inside (14)",
         &outer_inputs,
         Some(format!("K_i/K_i,max = {:.4}", outer.ki_ratio)),
     );
     let cascade_as_built = model
         .check(outer.kp, outer.ki)
         .map_err(step("cascade as built"))?;
+    let cascade_sampled = model
+        .sampled(outer.kp, outer.ki, ts)
+        .map_err(step("cascade sampled"))?;
     let mult = t.outer.standstill_ki_multiplier;
     let [v1, v2] = t.outer.schedule_speeds_rad_s;
     let schedule = KiSchedule::from_points(&[
@@ -832,6 +1035,8 @@ fn design_one_axis(
         &fc_inputs,
         Some(format!("K_i/K_i,max = {:.4}", fcp.ki_ratio)),
     );
+    let friction_comp_sampled = sampled_gyro_loop(&g_fc, fcp.kp, fcp.ki, ts)
+        .map_err(step("friction compensation sampled"))?;
     let volts = |s: &azel_plant::StribeckSide| StribeckVolts {
         coulomb_v: s.coulomb_nm / rk,
         static_v: s.static_nm / rk,
@@ -865,6 +1070,76 @@ fn design_one_axis(
         anti_windup: AntiWindup::ConditionalIntegration,
     };
 
+    let choice = "target choice (DesignTargets), used as given";
+    let same = "same as the small-reference gain (one design point, Fig. 7 large-reference region)";
+    let records: [(&'static str, f64, &'static str, &'static str); 12] = [
+        ("position.hysteresis", p.hysteresis, "1", choice),
+        ("position.bias_decay_s", p.bias_decay_s, "s", choice),
+        ("cascade.outer_kp_large", outer.kp, "1", same),
+        ("cascade.outer_ki_large_per_s", outer.ki, "1/s", same),
+        (
+            "cascade.large_threshold_rad_s",
+            t.outer.large_threshold_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "cascade.threshold_hysteresis_rad_s",
+            t.outer.threshold_hysteresis_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "friction_comp.direction_rate_threshold_rad_s",
+            t.friction_comp.direction_rate_threshold_rad_s,
+            "rad/s",
+            choice,
+        ),
+        (
+            "friction_comp.direction_blend_v",
+            t.friction_comp.direction_blend_v,
+            "V",
+            choice,
+        ),
+        (
+            "friction_comp.positive.coulomb_v",
+            pos.coulomb_v,
+            "V",
+            "eq. (3) / (R K_tau): F_c+ / (R K_tau)",
+        ),
+        (
+            "friction_comp.negative.coulomb_v",
+            neg.coulomb_v,
+            "V",
+            "eq. (3) / (R K_tau): F_c- / (R K_tau)",
+        ),
+        (
+            "friction_comp.positive.viscous_v_s_per_rad",
+            pos.viscous_v_s_per_rad,
+            "V s/rad",
+            "eq. (3) / (R K_tau): F_v+ / (R K_tau)",
+        ),
+        (
+            "friction_comp.negative.viscous_v_s_per_rad",
+            neg.viscous_v_s_per_rad,
+            "V s/rad",
+            "eq. (3) / (R K_tau): F_v- / (R K_tau)",
+        ),
+    ];
+    for (gain, value, unit, formula) in records {
+        rec.rec(
+            gain,
+            value,
+            unit,
+            formula,
+            &[("R_K_tau_nm_per_v", rk)],
+            None,
+        );
+    }
+    rec.rec("anti_windup", 0.0, "-",
+        "position fine PID, cascade outer PI, friction compensation: conditional integration; cascade inner: back-calculation (above)",
+        &[], None);
+
     Ok(AxisDesign {
         position,
         cascade,
@@ -873,14 +1148,18 @@ fn design_one_axis(
             position_plant: pp,
             velocity_plant: vp,
             hunting,
+            pd_sampled,
+            fine_sampled,
             fine_slip_damping,
             fine_ki_routh_bound: routh,
             fine_ki_limited,
             inner_bandwidth_rad_s: wb,
             outer_design: outer,
             cascade_as_built,
+            cascade_sampled,
             standstill_ki_ratio,
             friction_comp_design: fcp,
+            friction_comp_sampled,
         },
     })
 }

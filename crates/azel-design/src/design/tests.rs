@@ -109,6 +109,13 @@ fn fine_hunting_amplitude_within_margin() {
             let amp = (1.0 + m) * (s.static_nm - s.coulomb_nm) / (2.0 * rk * g.kp_fine_v_per_rad);
             assert!(amp <= bound * (1.0 + 1e-12), "amplitude {amp} > {bound}");
         }
+        // Both position loops keep a usable margin when sampled at 1 kHz.
+        // The fine PID around K/(s(s+a)) is conditionally stable: its gain margin
+        // may be a *lower* one (< 1, = the Routh fraction when K_i is Routh-limited).
+        for m in [a.checks.pd_sampled, a.checks.fine_sampled] {
+            let gm_db = 20.0 * m.gain_margin.log10();
+            assert!(m.phase_margin_deg > 30.0 && gm_db.abs() > 5.0, "{m:?}");
+        }
         // Fine PID inside the 3rd-order Routh bound.
         let pp = a.checks.position_plant;
         assert!(
@@ -150,6 +157,13 @@ fn outer_pi_inside_eq14_with_margin() {
         );
         assert!(a.checks.outer_design.ki_ratio < 1.0);
         assert!(a.checks.cascade_as_built.stable);
+        // Sampling and the computational delay cost margin, as NOTES.md warns.
+        let sampled = a.checks.cascade_sampled;
+        assert!(sampled.phase_margin_deg < a.checks.cascade_as_built.phase_margin_deg);
+        assert!(
+            sampled.phase_margin_deg > 0.0 && sampled.gain_margin > 1.0,
+            "{sampled:?}"
+        );
         // The same for the friction-compensation PI on the raw plant.
         let pp = a.checks.position_plant;
         let (kp, ki) = (a.friction_comp.kp_v_s_per_rad, a.friction_comp.ki_v_per_rad);
@@ -174,7 +188,17 @@ fn controllers_accept_the_design() {
         InertialChoice::Cascade,
         InertialChoice::FrictionCompensation,
     ] {
-        PlatformController::new(d.platform_config(law)).expect("azel-control accepts the design");
+        let mut c = PlatformController::new(d.platform_config(law))
+            .expect("azel-control accepts the design");
+        let meas = azel_control::Measurements {
+            encoder_rad: [0.0; 2],
+            tach_rad_s: [0.0; 2],
+            gyro_rad_s: [1e-3, -1e-3],
+        };
+        for _ in 0..10 {
+            let u = c.step(&meas, &azel_control::Setpoint::InertialRate([0.0; 2]));
+            assert!(u.iter().all(|v| v.is_finite()) && !c.last_step_faulted());
+        }
     }
 }
 
@@ -234,4 +258,42 @@ fn targets_round_trip_and_refuse_unknown_fields() {
     assert_eq!(partial.position.rise_time_s, 0.2);
     assert_eq!(partial.sample_time_s, 1e-3);
     assert!(serde_json::from_str::<DesignTargets>(r#"{"position": {"rise": 0.2}}"#).is_err());
+}
+
+/// With the target imposed on the loop as built (continuous) or sampled, the
+/// margin reported for that loop meets it, the point stays inside (14), and the
+/// paper's-model design (default) has less margin on those loops.
+#[test]
+fn outer_design_on_as_built_and_sampled_loops() {
+    let plant = PlatformParams::paper(FrictionModel::Static);
+    let gyro = GyroParams::default();
+    let (_, _, _, paper_d) = paper();
+    for model in [OuterDesignModel::AsBuilt, OuterDesignModel::Sampled] {
+        let mut t = DesignTargets::default();
+        t.outer.design_model = model;
+        let d = paper_design(&plant, &gyro, &t).unwrap();
+        for (a, p) in d.axes.iter().zip(&paper_d.axes) {
+            let c = &a.checks;
+            eprintln!(
+                "{model:?}: outer kp {:.6} ki {:.6} (ki/ki_max {:.4}); as built PM {:.2} deg GM {:.3}; sampled PM {:.2} deg GM {:.3}",
+                a.cascade.outer_kp_small,
+                a.cascade.outer_ki_large_per_s,
+                c.outer_design.ki_ratio,
+                c.cascade_as_built.phase_margin_deg,
+                c.cascade_as_built.gain_margin,
+                c.cascade_sampled.phase_margin_deg,
+                c.cascade_sampled.gain_margin
+            );
+            let got = match model {
+                OuterDesignModel::AsBuilt => c.cascade_as_built.phase_margin_deg,
+                _ => c.cascade_sampled.phase_margin_deg,
+            };
+            // The search used a coarser grid than the reported check.
+            assert!(got >= t.outer.phase_margin_deg - 0.5, "{model:?}: PM {got}");
+            assert!(c.cascade_as_built.stable);
+            assert!(c.outer_design.ki_ratio < 1.0);
+            assert!(a.cascade.outer_ki_large_per_s < p.cascade.outer_ki_large_per_s);
+        }
+        PlatformController::new(d.platform_config(InertialChoice::Cascade)).unwrap();
+    }
 }
