@@ -112,7 +112,9 @@ pub struct OuterTargets {
     pub large_threshold_rad_s: f64,
     /// Hysteresis of that threshold, rad/s (0.01).
     pub threshold_hysteresis_rad_s: f64,
-    /// On which loop the phase-margin target is imposed (default: the paper's model).
+    /// On which loop the phase-margin target is imposed (default: the sampled
+    /// cascade, since the paper's continuous first-order reading leaves only ~9 deg
+    /// once sampled at 1 kHz).
     pub design_model: OuterDesignModel,
 }
 
@@ -122,12 +124,12 @@ pub struct OuterTargets {
 #[serde(rename_all = "snake_case")]
 pub enum OuterDesignModel {
     /// The paper's (14) model: inner loop read as `w_b/(s + w_b)`, times the gyro.
-    #[default]
     FirstOrderLag,
     /// Outer PI around the exact (continuous) closed inner loop and the gyro.
     AsBuilt,
     /// The cascade sampled at `sample_time_s` (ZOH, forward-Euler PIs,
     /// one-sample delay), plus continuous as-built stability.
+    #[default]
     Sampled,
 }
 
@@ -139,7 +141,7 @@ impl Default for OuterTargets {
             schedule_speeds_rad_s: [1e-3, 5e-3],
             large_threshold_rad_s: 0.05,
             threshold_hysteresis_rad_s: 0.01,
-            design_model: OuterDesignModel::FirstOrderLag,
+            design_model: OuterDesignModel::Sampled,
         }
     }
 }

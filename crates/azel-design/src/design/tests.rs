@@ -262,12 +262,14 @@ fn targets_round_trip_and_refuse_unknown_fields() {
 
 /// With the target imposed on the loop as built (continuous) or sampled, the
 /// margin reported for that loop meets it, the point stays inside (14), and the
-/// paper's-model design (default) has less margin on those loops.
+/// paper's first-order-lag reading has less margin on those loops.
 #[test]
 fn outer_design_on_as_built_and_sampled_loops() {
     let plant = PlatformParams::paper(FrictionModel::Static);
     let gyro = GyroParams::default();
-    let (_, _, _, paper_d) = paper();
+    let mut first_order = DesignTargets::default();
+    first_order.outer.design_model = OuterDesignModel::FirstOrderLag;
+    let paper_d = paper_design(&plant, &gyro, &first_order).unwrap();
     for model in [OuterDesignModel::AsBuilt, OuterDesignModel::Sampled] {
         let mut t = DesignTargets::default();
         t.outer.design_model = model;
