@@ -65,6 +65,8 @@ pub struct Integrator {
     /// Inertial rates at the current time (the gyro input at the next step's start).
     omega: [f64; 2],
     base_now: BaseState,
+    /// The base state at the end of the last trial step, reused when it is accepted.
+    base_end: (f64, BaseState),
     stats: Numerics,
 }
 
@@ -102,6 +104,7 @@ impl Integrator {
             max_rate_rad_s,
             omega,
             base_now,
+            base_end: (0.0, base_now),
             stats: Numerics::default(),
         }
     }
@@ -213,6 +216,7 @@ impl Integrator {
         c[Z + 1] = -lam[1];
         let base_mid = m.base.at(self.t + 0.5 * s);
         let base_end = m.base.at(self.t + s);
+        self.base_end = (self.t + s, base_end);
         // N(y) = f(y) - c y
         let nl = |y: &[f64; N], base: &BaseState| {
             let mut f = m.derivative(y, modes, drive, base);
@@ -421,7 +425,11 @@ impl Integrator {
     /// Accepts a step of length `s` ending at `t_new` in state `y1`.
     fn accept(&mut self, y1: [f64; N], s: f64, t_new: f64) -> Result<(), SimError> {
         self.stats.steps += 1;
-        let base1 = self.model.base.at(t_new);
+        let base1 = if self.base_end.0 == self.t + s {
+            self.base_end.1
+        } else {
+            self.model.base.at(t_new)
+        };
         let omega1 = self.model.inertial_rates_rad_s(&y1, &base1);
         let step = if (s - self.step_s).abs() <= 1e-15 * self.step_s {
             self.gyro_step

@@ -3,53 +3,127 @@
 
 use std::collections::BTreeMap;
 
-use azel_plant::AXIS_NAMES;
+use azel_plant::{AXIS_NAMES, FrictionModel};
 
+use crate::integrator::Integrator;
+use crate::plant_model::{AxisMode, PHI, Q, V};
 use crate::scenario::{ControlConfig, ControlMode};
 use crate::{SpecVerdict, Trace};
 
-/// Per-axis metrics of any run: rate extremes, final state, inertial pointing,
-/// time spent stuck.
-pub fn open_loop(trace: &Trace, row_period_s: f64) -> BTreeMap<String, BTreeMap<String, f64>> {
-    let mut out = BTreeMap::new();
-    for (i, axis) in AXIS_NAMES.iter().enumerate() {
-        let p = ["az", "el"][i];
-        let col = |name: &str| trace.column(&format!("{p}_{name}")).unwrap_or_default();
-        let rate = col("rate_rad_s");
-        let angle = col("rad");
-        let inertial_rate = col("inertial_rate_rad_s");
-        let inertial_angle = col("inertial_angle_rad");
-        let stuck = col("stuck");
-        let mut m = BTreeMap::new();
-        let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        m.insert("max_abs_rate_rad_s".into(), max_abs(&rate));
-        m.insert(
-            "final_rate_rad_s".into(),
-            rate.last().copied().unwrap_or(0.0),
-        );
-        m.insert(
-            "final_angle_rad".into(),
-            angle.last().copied().unwrap_or(0.0),
-        );
-        m.insert(
-            "max_abs_inertial_rate_rad_s".into(),
-            max_abs(&inertial_rate),
-        );
-        let rms = (inertial_rate.iter().map(|x| x * x).sum::<f64>()
-            / inertial_rate.len().max(1) as f64)
-            .sqrt();
-        m.insert("rms_inertial_rate_rad_s".into(), rms);
-        m.insert(
-            "max_inertial_position_mrad".into(),
-            1e3 * max_abs(&inertial_angle),
-        );
-        m.insert(
-            "time_stuck_s".into(),
-            stuck.iter().sum::<f64>() * row_period_s,
-        );
-        out.insert(axis.to_string(), m);
+/// LuGre has no stuck state (the bristles always let the axis creep): an axis
+/// counts as stuck below 1 % of the default Stribeck speed, rad/s.
+pub const LUGRE_STUCK_SPEED_RAD_S: f64 = 1e-5;
+
+/// Statistics accumulated at every controller sample inside the loop (not from
+/// the decimated trace, so no peak falls between recorded rows). Allocation-free.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SampleStats {
+    samples: u64,
+    max_abs_rate: [f64; 2],
+    max_abs_inertial_rate: [f64; 2],
+    sum_sq_inertial_rate: [f64; 2],
+    max_abs_inertial_angle: [f64; 2],
+    stuck_samples: [u64; 2],
+    window_start_s: f64,
+    window_samples: u64,
+    window_min_error: [f64; 2],
+    window_max_error: [f64; 2],
+}
+
+impl SampleStats {
+    /// Statistics whose precision window starts at `window_start_s`.
+    pub fn new(window_start_s: f64) -> Self {
+        SampleStats {
+            window_start_s,
+            window_min_error: [f64::INFINITY; 2],
+            window_max_error: [f64::NEG_INFINITY; 2],
+            ..Default::default()
+        }
     }
-    out
+
+    /// Records one sample: true rates, inertial rates and angles, stuck flags, and
+    /// (in position mode) the error `setpoint - angle`.
+    #[inline]
+    pub fn record(&mut self, t_s: f64, it: &Integrator, position_setpoint: Option<[f64; 2]>) {
+        let y = it.state();
+        let w = it.inertial_rates_rad_s();
+        let lugre = it.model().params.friction_model == FrictionModel::Lugre;
+        self.samples += 1;
+        let in_window = t_s >= self.window_start_s;
+        if in_window {
+            self.window_samples += 1;
+        }
+        for i in 0..2 {
+            self.max_abs_rate[i] = self.max_abs_rate[i].max(y[V + i].abs());
+            self.max_abs_inertial_rate[i] = self.max_abs_inertial_rate[i].max(w[i].abs());
+            self.sum_sq_inertial_rate[i] += w[i] * w[i];
+            self.max_abs_inertial_angle[i] = self.max_abs_inertial_angle[i].max(y[PHI + i].abs());
+            if it.modes()[i] == AxisMode::Stuck
+                || (lugre && y[V + i].abs() < LUGRE_STUCK_SPEED_RAD_S)
+            {
+                self.stuck_samples[i] += 1;
+            }
+            if let (true, Some(r)) = (in_window, position_setpoint) {
+                let e = r[i] - y[Q + i];
+                self.window_min_error[i] = self.window_min_error[i].min(e);
+                self.window_max_error[i] = self.window_max_error[i].max(e);
+            }
+        }
+    }
+
+    /// The largest |error| and the limit cycle's half peak-to-peak in the
+    /// precision window, rad (NaN without samples there).
+    pub fn window_error_rad(&self, axis: usize) -> (f64, f64) {
+        if self.window_samples == 0 {
+            return (f64::NAN, f64::NAN);
+        }
+        let (lo, hi) = (self.window_min_error[axis], self.window_max_error[axis]);
+        (lo.abs().max(hi.abs()), 0.5 * (hi - lo))
+    }
+
+    /// Per-axis metrics of any run: rate extremes, inertial pointing, time stuck;
+    /// plus the final state from the last trace row.
+    pub fn metrics(
+        &self,
+        trace: &Trace,
+        sample_period_s: f64,
+    ) -> BTreeMap<String, BTreeMap<String, f64>> {
+        let mut out = BTreeMap::new();
+        let last = trace.len().checked_sub(1).map(|k| trace.row(k));
+        for (i, axis) in AXIS_NAMES.iter().enumerate() {
+            let p = ["az", "el"][i];
+            let final_of = |name: &str| {
+                let j = trace.column_index(&format!("{p}_{name}"));
+                match (last, j) {
+                    (Some(row), Some(j)) => row[j],
+                    _ => f64::NAN,
+                }
+            };
+            let n = self.samples.max(1) as f64;
+            let mut m = BTreeMap::new();
+            m.insert("max_abs_rate_rad_s".into(), self.max_abs_rate[i]);
+            m.insert("final_rate_rad_s".into(), final_of("rate_rad_s"));
+            m.insert("final_angle_rad".into(), final_of("rad"));
+            m.insert(
+                "max_abs_inertial_rate_rad_s".into(),
+                self.max_abs_inertial_rate[i],
+            );
+            m.insert(
+                "rms_inertial_rate_rad_s".into(),
+                (self.sum_sq_inertial_rate[i] / n).sqrt(),
+            );
+            m.insert(
+                "max_inertial_position_mrad".into(),
+                1e3 * self.max_abs_inertial_angle[i],
+            );
+            m.insert(
+                "time_stuck_s".into(),
+                self.stuck_samples[i] as f64 * sample_period_s,
+            );
+            out.insert(axis.to_string(), m);
+        }
+        out
+    }
 }
 
 /// Closed-loop metrics and spec verdicts, added to `metrics` and `specs`.
@@ -67,6 +141,7 @@ pub fn open_loop(trace: &Trace, row_period_s: f64) -> BTreeMap<String, BTreeMap<
 /// inertial rate, Fig. 11; the `inertial_pointing` spec under a zero setpoint).
 pub fn closed_loop(
     trace: &Trace,
+    stats: &SampleStats,
     control: &ControlConfig,
     metrics: &mut BTreeMap<String, BTreeMap<String, f64>>,
     specs: &mut Vec<SpecVerdict>,
@@ -112,10 +187,9 @@ pub fn closed_loop(
                     .filter(|&k| t[k] >= t_end - control.specs.precision_window_s)
                     .map(|k| e[k])
                     .collect();
-                let max_err = window.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-                let (lo, hi) = window
-                    .iter()
-                    .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(*x), hi.max(*x)));
+                // Extremes from every sample (in the loop); the period from the
+                // recorded rows (crossings of the mean need the sequence).
+                let (max_err, amplitude) = stats.window_error_rad(i);
                 let mean = window.iter().sum::<f64>() / window.len().max(1) as f64;
                 let crossings = window
                     .windows(2)
@@ -127,10 +201,7 @@ pub fn closed_loop(
                     f64::NAN
                 };
                 m.insert("max_error_after_settling_mrad".into(), 1e3 * max_err);
-                m.insert(
-                    "limit_cycle_amplitude_mrad".into(),
-                    1e3 * 0.5 * (hi - lo).max(0.0),
-                );
+                m.insert("limit_cycle_amplitude_mrad".into(), 1e3 * amplitude);
                 m.insert("limit_cycle_period_s".into(), period);
                 specs.push(verdict(
                     "position_precision",

@@ -120,9 +120,19 @@ pub fn simulate_with(
     let mut trace =
         Trace::with_capacity(TRACE_COLUMNS.to_vec(), (samples / decimation + 2) as usize);
     let mut command = [0.0; 2];
+    let position_mode = scenario
+        .control
+        .as_ref()
+        .is_some_and(|c| c.mode == crate::scenario::ControlMode::Position);
+    let window_s = scenario
+        .control
+        .as_ref()
+        .map_or(0.0, |c| c.specs.precision_window_s);
+    let mut stats = metrics::SampleStats::new(scenario.duration_s - window_s);
     for k in 0..samples {
         let t = k as f64 * period;
         let meas = measure(scenario, &it);
+        stats.record(t, &it, position_mode.then(|| source.setpoint(t)));
         command = source.command(t, &meas);
         if k % decimation == 0 {
             record(&mut trace, &it, &meas, command, source.setpoint(t));
@@ -138,11 +148,10 @@ pub fn simulate_with(
         source.setpoint(it.time_s()),
     );
     let numerics = it.stats();
-    let row_period = period * decimation as f64;
-    let mut metrics = metrics::open_loop(&trace, row_period);
+    let mut metrics = stats.metrics(&trace, period);
     let mut specs = Vec::new();
     if let Some(control) = &scenario.control {
-        metrics::closed_loop(&trace, control, &mut metrics, &mut specs);
+        metrics::closed_loop(&trace, &stats, control, &mut metrics, &mut specs);
     }
     let pass = specs.iter().all(|s: &crate::SpecVerdict| s.pass);
     let summary = Summary {
