@@ -14,7 +14,7 @@
 //!   `F_v,min + R K_tau K_d`); `K_i` from the period (11), limited to a fraction
 //!   of the Routh bound `K_i < K_p (a + K K_d)` of PID around `K/(s(s+a))`.
 //!   Ellipse (10): `e_lim` a multiple of the PD's stick error
-//!   `F_s,max/(R K_tau K_p)`, `qdot_lim = w_n e_lim` with `w_n = sqrt(K K_p)`.
+//!   `F_s,max/(R K_tau K_p)`, `qdot_lim = w_n e_lim` with `w_n = sqrt(K min(K_p, K_p,fine))`.
 //! - **Cascade** ([`CascadeGains`]): inner PI by (12)-(13) on
 //!   `K/(tau s + 1)`, `K = R K_tau/F_v,min`, `tau = J_max/F_v,min`. Outer PI on
 //!   the paper's (14) model, *reading* the closed inner loop as the first-order
@@ -814,13 +814,17 @@ fn design_one_axis(
         ],
         None,
     );
-    let wn = (pp.k * kp).sqrt();
+    // The slower of the two loops sets the velocity axis: a state entering at
+    // (0, qdot_lim) travels about qdot_lim / w_n before the fine controller stops
+    // it, which must stay inside e_lim, else the state leaves the ellipse again
+    // (with the PD's w_n the azimuth entered, left and re-entered).
+    let wn = (pp.k * kp.min(kp_fine)).sqrt();
     let qdot_lim = wn * e_lim;
     rec.rec(
         "position.qdot_lim_rad_s",
         qdot_lim,
         "rad/s",
-        "eq. (10): qdot_lim = w_n e_lim, w_n = sqrt(K K_p)",
+        "eq. (10): qdot_lim = w_n e_lim, w_n = sqrt(K min(K_p, K_p,fine)) (the slower loop)",
         &[("w_n_rad_s", wn), ("e_lim_rad", e_lim)],
         None,
     );
