@@ -17,10 +17,22 @@ pub struct ClosedLoop {
 impl ClosedLoop {
     /// The closed loop of a scenario with the given controller configuration.
     pub fn new(config: PlatformConfig<f64>, control: ControlConfig) -> Result<Self, SimError> {
-        let controller = PlatformController::new(config).map_err(|e| SimError::Invalid {
-            field: format!("control.gains ({e})"),
-            value: String::new(),
-            allowed: "gains accepted by the controller".into(),
+        let controller = PlatformController::new(config).map_err(|e| {
+            // The controller's own error locates the parameter as group[axis].name.
+            let mut field = String::from("control.gains.");
+            if !e.group.is_empty() {
+                field.push_str(e.group);
+                if let Some(axis) = e.axis {
+                    field.push_str(&format!("[{axis}]"));
+                }
+                field.push('.');
+            }
+            field.push_str(e.parameter);
+            SimError::Invalid {
+                field,
+                value: "(as given)".into(),
+                allowed: e.allowed.into(),
+            }
         })?;
         Ok(ClosedLoop {
             controller,

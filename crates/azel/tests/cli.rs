@@ -257,3 +257,39 @@ fn run_diverged_exits_3_with_time_and_state() {
         .code(3)
         .stderr_has("diverged at t = ");
 }
+
+#[test]
+fn run_check_exits_1_when_a_spec_fails() {
+    // The paper's pointing spec with an impossible limit: the run completes, and
+    // `--check` reports the failed spec with exit 1 (0 without --check).
+    let d = Dir::new();
+    let text = builtin("fig10-inertial-lugre")
+        .unwrap()
+        .text
+        .replace("duration_s = 160.0", "duration_s = 20.0")
+        .replace(
+            "[control]",
+            "[control.specs]\ninertial_pointing_mrad = 1e-4\n\n[control]",
+        );
+    d.write("strict.toml", &text);
+    d.azel(&["run", "strict.toml", "--out", "o", "--check"])
+        .code(1);
+    d.azel(&["run", "strict.toml", "--out", "o2"]).code(0);
+}
+
+#[test]
+fn invalid_explicit_gains_exit_2_naming_the_gain() {
+    // Explicit gains written out from the paper design, with one made negative.
+    let mut s = builtin("fig8-position-steps").unwrap().load().unwrap();
+    let mut control = s.control.clone().unwrap();
+    let mut cfg = azel_sim::closed_loop::platform_config(&s, &control).unwrap();
+    cfg.position[1].kd_v_s_per_rad = -1.0;
+    control.design = azel_sim::scenario::DesignChoice::Explicit;
+    control.gains = Some(cfg);
+    s.control = Some(control);
+    let d = Dir::new();
+    d.write("gains.toml", &s.to_toml().unwrap());
+    d.azel(&["run", "gains.toml", "--out", "o"])
+        .code(2)
+        .stderr_has("control.gains.position[1].kd_v_s_per_rad");
+}
