@@ -1,10 +1,14 @@
-//! Benchmark: the open-loop 2-axis LuGre plant of the paper over 160 s of simulated
-//! time at the default step (0.5 ms, two steps per 1 kHz sample), under commands of
-//! a few volts (sines that reverse both axes). Reports simulated seconds per wall
-//! second and derivative evaluations per second, and checks that the sample loop
-//! allocates nothing after setup (a counting global allocator).
+//! Benchmarks of the simulator, each reporting simulated seconds per wall second and
+//! checking with a counting global allocator that the sample loop allocates nothing
+//! after setup:
+//! - the open-loop 2-axis plant of the paper (LuGre and static) over 160 s at the
+//!   default step (0.5 ms, two steps per 1 kHz sample) under commands of a few volts
+//!   (sines that reverse both axes), with derivative evaluations per second;
+//! - the paper's 160 s inertial LuGre scenario (`fig10-inertial-lugre`) closed
+//!   loop: sensors, controller step and plant, as `simulate` runs it, and the
+//!   whole `simulate` call (trace and metrics included).
 //!
-//! Run: `cargo bench -p azel-sim --bench open_loop`.
+//! Run: `cargo bench -p azel-sim --bench simulation`.
 
 // A counting global allocator must implement the unsafe GlobalAlloc trait; it only
 // forwards to the system allocator.
@@ -15,8 +19,11 @@ use std::hint::black_box;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+use azel_control::PlatformConfig;
 use azel_plant::{BaseMotion, FrictionModel, PlatformParams, SensorParams};
-use azel_sim::run::integrator_for;
+use azel_sim::closed_loop::{ClosedLoop, platform_config};
+use azel_sim::run::{CommandSource, integrator_for, measure};
+use azel_sim::scenario::builtin;
 use azel_sim::scenario::{CommandProfile, InitialState, OpenLoop, Scenario, SimulationSettings};
 use criterion::Criterion;
 
@@ -85,7 +92,47 @@ fn run_loop(s: &Scenario) -> u64 {
     it.stats().derivative_evaluations
 }
 
+/// The closed sample loop of a scenario (no trace): sensors, controller, plant.
+fn run_closed_loop(s: &Scenario, cfg: PlatformConfig<f64>) -> f64 {
+    let mut cl = ClosedLoop::new(cfg, s.control.clone().unwrap()).unwrap();
+    let mut it = integrator_for(s);
+    let period = s.simulation.sample_period_s();
+    let steps = s.simulation.steps_per_sample();
+    let n = (s.duration_s / period).round() as u64;
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for k in 0..n {
+        let t = k as f64 * period;
+        let meas = measure(s, &it);
+        let u = cl.command(t, &meas);
+        it.advance(u, t, steps).unwrap();
+    }
+    let allocs = ALLOCS.load(Ordering::Relaxed) - before;
+    assert_eq!(allocs, 0, "the closed sample loop allocated {allocs} times");
+    black_box(it.state()[0])
+}
+
 fn bench(c: &mut Criterion) {
+    let paper = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+    // The gains are designed once, outside the timed loop (as a campaign does).
+    let t0 = Instant::now();
+    let cfg = platform_config(&paper, paper.control.as_ref().unwrap()).unwrap();
+    println!(
+        "paper design (all gains and checks): {:.3} s",
+        t0.elapsed().as_secs_f64()
+    );
+    let t0 = Instant::now();
+    run_closed_loop(&paper, cfg);
+    let wall = t0.elapsed().as_secs_f64();
+    println!(
+        "fig10-inertial-lugre closed loop: 160 s in {wall:.3} s: {:.0} simulated s per wall s, 0 allocations in the loop",
+        paper.duration_s / wall
+    );
+    c.bench_function("closed_loop_fig10_lugre_160s", |b| {
+        b.iter(|| run_closed_loop(&paper, cfg))
+    });
+    c.bench_function("simulate_fig10_lugre_160s", |b| {
+        b.iter(|| azel_sim::simulate(&paper).unwrap())
+    });
     for friction in [FrictionModel::Lugre, FrictionModel::Static] {
         let s = scenario(friction);
         let t0 = Instant::now();
