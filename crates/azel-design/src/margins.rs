@@ -129,7 +129,19 @@ impl FreqGrid {
 
     /// All frequencies, rad/s, ascending.
     pub fn omegas(&self) -> Vec<f64> {
-        (0..self.points).map(|i| self.omega(i)).collect()
+        // A geometric progression by multiplication (one powf, not one per point:
+        // searches call this for every candidate gain); the rounding drift over
+        // the grid is ~points * 1e-16 relative, and the last point is exact.
+        let n = self.points;
+        let ratio = (self.omega_max_rad_s / self.omega_min_rad_s).powf(1.0 / (n - 1) as f64);
+        let mut out = Vec::with_capacity(n);
+        let mut w = self.omega_min_rad_s;
+        for _ in 0..n - 1 {
+            out.push(w);
+            w *= ratio;
+        }
+        out.push(self.omega_max_rad_s);
+        out
     }
 }
 

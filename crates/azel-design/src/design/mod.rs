@@ -543,11 +543,49 @@ struct SampledCascade {
 }
 
 impl SampledCascade {
-    fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
+    /// The sampled outer PI (forward Euler) at `w`.
+    fn outer_pi(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
         let z1 = Complex::from_polar(1.0, w * self.ts);
-        let co = Complex::new(kp, 0.0) + ki * self.ts / (z1 - 1.0);
+        Complex::new(kp, 0.0) + ki * self.ts / (z1 - 1.0)
+    }
+
+    /// What the outer PI drives: `z^-1 C_i P_gyro / (1 + z^-1 C_i P_tach)` at `w`.
+    fn outer_plant(&self, w: f64) -> Complex<f64> {
         let cid = self.ci.freq_response(w) * self.delay.freq_response(w);
-        co * cid * self.p_gyro.freq_response(w) / (cid * self.p_tach.freq_response(w) + 1.0)
+        cid * self.p_gyro.freq_response(w) / (cid * self.p_tach.freq_response(w) + 1.0)
+    }
+
+    fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
+        self.outer_pi(kp, ki, w) * self.outer_plant(w)
+    }
+}
+
+/// A frequency response evaluated once on a grid's points, for searches that
+/// evaluate `PI(kp, ki) x plant` for many gains: the plant does not depend on
+/// them. Off-grid frequencies (the margin refinement) are evaluated exactly.
+struct OnGrid<F> {
+    omegas: Vec<f64>,
+    values: Vec<Complex<f64>>,
+    exact: F,
+}
+
+impl<F: Fn(f64) -> Complex<f64>> OnGrid<F> {
+    fn new(grid: &FreqGrid, exact: F) -> Self {
+        let omegas = grid.omegas();
+        let values = omegas.iter().map(|&w| exact(w)).collect();
+        OnGrid {
+            omegas,
+            values,
+            exact,
+        }
+    }
+
+    #[inline]
+    fn at(&self, w: f64) -> Complex<f64> {
+        match self.omegas.binary_search_by(|x| x.total_cmp(&w)) {
+            Ok(i) => self.values[i],
+            Err(_) => (self.exact)(w),
+        }
     }
 }
 
@@ -918,17 +956,25 @@ fn design_one_axis(
     let coarse = FreqGrid::log(1e-2, 1e4, 1000).map_err(step("outer search grid"))?;
     let outer = match t.outer.design_model {
         OuterDesignModel::FirstOrderLag => search_pi(&g_outer, pm_o),
-        OuterDesignModel::AsBuilt => search_pi_with(&g_outer, 30, &|kp, ki| {
-            model.is_stable(kp, ki)
-                && margins::margins(|w| model.outer_loop(kp, ki, w), &coarse).phase_margin_deg()
-                    >= pm_o
-        }),
+        OuterDesignModel::AsBuilt => {
+            let plant = OnGrid::new(&coarse, |w| {
+                let s = Complex::new(0.0, w);
+                model.inner_closed(s) * model.gyro(s)
+            });
+            search_pi_with(&g_outer, 30, &|kp, ki| {
+                let pi = |w: f64| Complex::new(kp, 0.0) + Complex::new(0.0, -ki / w);
+                model.is_stable(kp, ki)
+                    && margins::margins(|w| pi(w) * plant.at(w), &coarse).phase_margin_deg() >= pm_o
+            })
+        }
         OuterDesignModel::Sampled => {
             let parts = model.sampled_parts(ts).map_err(step("cascade sampled"))?;
             let grid = FreqGrid::up_to_nyquist(1e-2, ts, 1000).map_err(step("cascade sampled"))?;
+            let plant = OnGrid::new(&grid, |w| parts.outer_plant(w));
             search_pi_with(&g_outer, 30, &|kp, ki| {
                 model.is_stable(kp, ki)
-                    && margins::margins(|w| parts.outer_loop(kp, ki, w), &grid).phase_margin_deg()
+                    && margins::margins(|w| parts.outer_pi(kp, ki, w) * plant.at(w), &grid)
+                        .phase_margin_deg()
                         >= pm_o
             })
         }
