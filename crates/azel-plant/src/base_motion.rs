@@ -119,8 +119,13 @@ impl BaseState {
     /// `[r, q cos(psi) - p sin(psi)]`, rad/s (NOTES.md).
     #[inline]
     pub fn projected_rates_rad_s(&self, psi_rad: f64) -> [f64; 2] {
+        self.projected_rates_sin_cos(psi_rad.sin_cos())
+    }
+
+    /// As [`BaseState::projected_rates_rad_s`] with `(sin psi, cos psi)` given.
+    #[inline]
+    pub fn projected_rates_sin_cos(&self, (s, c): (f64, f64)) -> [f64; 2] {
         let [p, q, r] = self.body_rates_rad_s;
-        let (s, c) = psi_rad.sin_cos();
         [r, q * c - p * s]
     }
 }

@@ -30,7 +30,13 @@ impl RigidBody {
     /// Evaluates eq. (2)'s terms at elevation `theta` and rates `rates = [psi_dot, theta_dot]`.
     #[inline]
     pub fn at(inertia: &Inertia, theta_rad: f64, rates_rad_s: [f64; 2]) -> Self {
-        let (s, c) = theta_rad.sin_cos();
+        Self::at_sin_cos(inertia, theta_rad.sin_cos(), rates_rad_s)
+    }
+
+    /// As [`RigidBody::at`] with `(sin theta, cos theta)` given (an integrator that
+    /// already has them saves the evaluation).
+    #[inline]
+    pub fn at_sin_cos(inertia: &Inertia, (s, c): (f64, f64), rates_rad_s: [f64; 2]) -> Self {
         let d = inertia.ixx2_kg_m2 - inertia.izz2_kg_m2;
         let s2 = 2.0 * s * c;
         let [psi_dot, theta_dot] = rates_rad_s;

@@ -32,8 +32,8 @@ use azel_plant::friction::stribeck;
 use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
 
-use crate::phi::{phi1, phi123};
-use crate::plant_model::{AxisMode, N, PlantModel, V, Z};
+use crate::phi::phi123_with_expm1;
+use crate::plant_model::{AngleTrig, AxisMode, N, PlantModel, V, Z};
 use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
@@ -205,7 +205,9 @@ impl Integrator {
         // The linear part is frozen at the velocity predicted for mid-step, the
         // best single value over the step (a start-of-step value misses most of the
         // change of lambda during a breakaway).
-        let f0 = m.derivative(y0, modes, drive, &self.base_now);
+        // The stages take sin/cos of the angles by angle addition from y0's.
+        let trig = AngleTrig::at(y0);
+        let f0 = m.derivative_with(y0, modes, drive, &self.base_now, &trig);
         let mut y_mid = *y0;
         y_mid[V] += 0.5 * s * f0[V];
         y_mid[V + 1] += 0.5 * s * f0[V + 1];
@@ -219,7 +221,7 @@ impl Integrator {
         self.base_end = (self.t + s, base_end);
         // N(y) = f(y) - c y
         let nl = |y: &[f64; N], base: &BaseState| {
-            let mut f = m.derivative(y, modes, drive, base);
+            let mut f = m.derivative_with(y, modes, drive, base, &trig);
             f[Z] -= c[Z] * y[Z];
             f[Z + 1] -= c[Z + 1] * y[Z + 1];
             f
@@ -246,10 +248,13 @@ impl Integrator {
         let mut w = [[s / 6.0, s / 3.0, s / 6.0]; N];
         for j in [Z, Z + 1] {
             let x = c[j] * s;
-            e2[j] = (0.5 * x).exp();
+            // One expm1 gives every exponential: e^{x/2} = 1 + m,
+            // e^x - 1 = m (m + 2), phi_1(x/2) = m / (x/2).
+            let m = (0.5 * x).exp_m1();
+            e2[j] = 1.0 + m;
             e[j] = e2[j] * e2[j];
-            q[j] = 0.5 * s * phi1(0.5 * x);
-            let [p1, p2, p3] = phi123(x);
+            q[j] = 0.5 * s * if x == 0.0 { 1.0 } else { m / (0.5 * x) };
+            let [p1, p2, p3] = phi123_with_expm1(x, m * (m + 2.0));
             w[j] = [
                 s * (p1 - 3.0 * p2 + 4.0 * p3),
                 s * 2.0 * (p2 - 2.0 * p3),
@@ -431,7 +436,9 @@ impl Integrator {
             self.model.base.at(t_new)
         };
         let omega1 = self.model.inertial_rates_rad_s(&y1, &base1);
-        let step = if (s - self.step_s).abs() <= 1e-15 * self.step_s {
+        // A nominal step (its length differs from step_s only by the clock's
+        // rounding, ~1e-15 s at t ~ 100 s) reuses the precomputed transition.
+        let step = if (s - self.step_s).abs() <= 1e-12 {
             self.gyro_step
         } else {
             GyroStep::new(&self.gyro_params, s)

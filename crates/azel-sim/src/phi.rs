@@ -22,6 +22,13 @@ const INV_FACT_FROM_3: [f64; 18] = {
 /// `phi_1`, `phi_2`, `phi_3` at `x`.
 #[inline]
 pub fn phi123(x: f64) -> [f64; 3] {
+    phi123_with_expm1(x, x.exp_m1())
+}
+
+/// As [`phi123`], given `em1 = e^x - 1` (used only for `|x| >= 0.5`), so a caller
+/// that already has it pays for no exponential here.
+#[inline]
+pub fn phi123_with_expm1(x: f64, em1: f64) -> [f64; 3] {
     if x.abs() < 0.5 {
         // Horner on the series of phi_3; phi_2 = 1/2 + x phi_3, phi_1 = 1 + x phi_2.
         let mut p3 = 0.0;
@@ -32,21 +39,10 @@ pub fn phi123(x: f64) -> [f64; 3] {
         let p1 = 1.0 + x * p2;
         [p1, p2, p3]
     } else {
-        let em1 = x.exp_m1();
         let p1 = em1 / x;
         let p2 = (em1 - x) / (x * x);
         let p3 = (em1 - x - 0.5 * x * x) / (x * x * x);
         [p1, p2, p3]
-    }
-}
-
-/// `phi_1` at `x`.
-#[inline]
-pub fn phi1(x: f64) -> f64 {
-    if x.abs() < 1e-5 {
-        1.0 + x * (0.5 + x / 6.0)
-    } else {
-        x.exp_m1() / x
     }
 }
 
@@ -76,6 +72,5 @@ mod tests {
                 b[k]
             );
         }
-        assert!((phi1(-1e-6) - (-1e-6f64).exp_m1() / -1e-6).abs() < 1e-15);
     }
 }

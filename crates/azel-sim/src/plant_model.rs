@@ -21,6 +21,42 @@ pub const Z: usize = 4;
 /// Index of the first inertial angle.
 pub const PHI: usize = 6;
 
+/// `sin` and `cos` of the two axis angles near reference angles whose values are
+/// known: by angle addition, with the increment's sine and cosine from their
+/// series, exact to rounding for increments up to 0.01 rad (the series' next terms
+/// are below 1e-23); beyond, evaluated directly. Within one integrator step the
+/// angles move by far less, so the stages cost no trigonometric call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AngleTrig {
+    angle0: [f64; 2],
+    sin_cos0: [(f64, f64); 2],
+}
+
+impl AngleTrig {
+    /// Reference values at the angles of `y`.
+    #[inline]
+    pub fn at(y: &[f64; N]) -> Self {
+        AngleTrig {
+            angle0: [y[Q], y[Q + 1]],
+            sin_cos0: [y[Q].sin_cos(), y[Q + 1].sin_cos()],
+        }
+    }
+
+    /// `(sin, cos)` of angle `i` (0: psi, 1: theta) at the value `angle`.
+    #[inline]
+    pub fn sin_cos(&self, i: usize, angle: f64) -> (f64, f64) {
+        let d = angle - self.angle0[i];
+        if d.abs() > 0.01 {
+            return angle.sin_cos();
+        }
+        let d2 = d * d;
+        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+        let (s0, c0) = self.sin_cos0[i];
+        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+    }
+}
+
 /// The friction state of one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AxisMode {
@@ -116,7 +152,25 @@ impl PlantModel {
         drive_nm: [f64; 2],
         base: &BaseState,
     ) -> [f64; N] {
-        let rb = RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]);
+        self.derivative_with(y, modes, drive_nm, base, &AngleTrig::at(y))
+    }
+
+    /// As [`PlantModel::derivative`], with the angles' sines and cosines taken from
+    /// `trig` (reference values near `y`'s angles).
+    #[inline]
+    pub fn derivative_with(
+        &self,
+        y: &[f64; N],
+        modes: &[AxisMode; 2],
+        drive_nm: [f64; 2],
+        base: &BaseState,
+        trig: &AngleTrig,
+    ) -> [f64; N] {
+        let rb = RigidBody::at_sin_cos(
+            &self.params.inertia,
+            trig.sin_cos(1, y[Q + 1]),
+            [y[V], y[V + 1]],
+        );
         let net = rb.net_torque_nm(drive_nm);
         let axes = self.params.axes();
         let mut dy = [0.0; N];
@@ -139,7 +193,7 @@ impl PlantModel {
             dy[V + i] = acc;
             dy[Z + i] = z_dot;
         }
-        let w = base.projected_rates_rad_s(y[Q]);
+        let w = base.projected_rates_sin_cos(trig.sin_cos(0, y[Q]));
         dy[PHI] = y[V] + w[0];
         dy[PHI + 1] = y[V + 1] + w[1];
         dy
@@ -150,5 +204,32 @@ impl PlantModel {
     pub fn inertial_rates_rad_s(&self, y: &[f64; N], base: &BaseState) -> [f64; 2] {
         let w = base.projected_rates_rad_s(y[Q]);
         [y[V] + w[0], y[V + 1] + w[1]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angle_addition_matches_sin_cos_to_rounding() {
+        let mut y = [0.0; N];
+        for a0 in [-3.0, -0.4, 0.0, 0.4, 1.5, 2.9] {
+            y[Q] = a0;
+            y[Q + 1] = -a0;
+            let t = AngleTrig::at(&y);
+            for d in [
+                -0.02, -0.01, -1e-3, -1e-7, 0.0, 1e-9, 1e-4, 0.005, 0.01, 0.5,
+            ] {
+                for (i, a) in [(0, a0 + d), (1, -a0 + d)] {
+                    let (s, c) = t.sin_cos(i, a);
+                    let (se, ce) = a.sin_cos();
+                    assert!(
+                        (s - se).abs() < 4e-16 && (c - ce).abs() < 4e-16,
+                        "{a0} + {d}: {s} vs {se}, {c} vs {ce}"
+                    );
+                }
+            }
+        }
     }
 }
