@@ -12,6 +12,7 @@
 //! | [`margins`] | gain, phase and delay margins, `M_s`, closed-loop bandwidth of any loop given as `w -> L(jw)` |
 //! | [`paper`] | eqs. (6)-(14) of the paper with the unit corrections of `NOTES.md` |
 //! | [`map`] | the phase-margin map of Fig. 6 and the boundary (14) |
+//! | [`report`] | every loop of both axes for gains as configured: margins continuous and sampled, poles, bandwidth, `M_s`, stability regions, hunting (11) |
 //!
 //! Units follow the paper as corrected in `NOTES.md`: command in volts, axis
 //! torque `R K_tau u` in N m, angles in rad, frequencies in rad/s, times in s.
@@ -64,6 +65,7 @@ pub mod map;
 pub mod margins;
 pub mod paper;
 pub mod poly;
+pub mod report;
 pub mod routh;
 #[cfg(test)]
 mod test_util;

@@ -1,0 +1,925 @@
+//! The per-loop analysis report behind `azel design`: for gains *as configured*
+//! (designed by [`crate::design::paper_design`] or given explicitly), every loop
+//! of each axis as the paper designs it and as it is built, each continuous and
+//! sampled at the controller rate.
+//!
+//! Loops per axis (broken at the amplifier command unless stated):
+//!
+//! | name | continuous model | sampled model |
+//! |---|---|---|
+//! | `position_pd` | `(K_d s + K_p) K/(s(s+a))`, the PD (5)-(7) | `z^-1 (K_p P_angle + K_d P_rate)`, exact ZOH |
+//! | `position_fine_pid` | `(K_d s^2 + K_p s + K_i) K/(s^2(s+a))`, the axis slipping | `z^-1 ((K_p + K_i T/(z-1)) P_angle + K_d P_rate)` |
+//! | `inner_rate_pi` | `(K_p + K_i/s) K/(tau s + 1)`, (12)-(13) | `z^-1 C_i(z) P_tach(z)` |
+//! | `outer_eq14_model` | PI around `w_b/(s + w_b)` x gyro (4), the (14) model | [`SampledGyroLoop`] |
+//! | `cascade_as_built` | outer PI x closed inner loop x gyro (broken at the rate reference) | `C_o z^-1 C_i P_gyro / (1 + z^-1 C_i P_tach)` |
+//! | `friction_comp` | PI around `K/(s+a)` x gyro, (14) on the raw plant | [`SampledGyroLoop`] |
+//!
+//! Sampling: exact ZOH of the plant paths, forward-Euler PIs, one sample of
+//! computational delay, the same conventions as [`crate::design`]'s checks.
+//! Plant numbers: `K = R K_tau/J_max`, `a = F_v,min/J_max` (6) (worst case for
+//! the margins), `tau = J_max/F_v,min`.
+//!
+//! For each PI loop the design point is placed against its stability region:
+//! the closed-form bound (14) where it applies, and a numeric bound
+//! ([`ki_limit`]: `K_i` raised from 0 at fixed `K_p` until a closed-loop pole
+//! leaves the stable region) for the loops (14) does not cover (the cascade as
+//! built, every sampled loop). `K_i/K_i,max >= 1` means outside: reported, not
+//! an error (see [`RegionCheck::inside`]).
+//!
+//! The hunting limit cycle (11) per direction with the `(1 + M)` slip-overshoot
+//! correction of `NOTES.md`, for the fine gains as configured.
+
+use azel_control::{InertialLaw, PlatformConfig, PositionGains};
+use azel_plant::sensors::GyroParams;
+use azel_plant::{AxisParams, PlatformParams};
+use nalgebra::Complex;
+use serde::Serialize;
+
+use crate::error::DesignError;
+use crate::margins::{self, FreqGrid};
+use crate::paper::{self, GyroLoop, SampledGyroLoop, StictionSide};
+use crate::tf::{DiscreteTf, Tf};
+
+/// Continuous frequency grid of the report, rad/s.
+pub fn continuous_grid() -> FreqGrid {
+    FreqGrid::log(1e-3, 1e5, 2000).expect("constant grid is valid")
+}
+
+/// Sampled frequency grid of the report: 1e-3 rad/s up to Nyquist.
+///
+/// # Errors
+/// [`DesignError::NotPositive`] for a bad sample time.
+pub fn sampled_grid(sample_time_s: f64) -> Result<FreqGrid, DesignError> {
+    FreqGrid::up_to_nyquist(1e-3, sample_time_s, 4000)
+}
+
+/// Frequency-domain figures of one loop (continuous or sampled).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LoopFigures {
+    /// Closed loop asymptotically stable (closed-loop poles).
+    pub stable: bool,
+    /// Gain margin as a ratio (`None`: the phase never crosses -180 deg, infinite).
+    /// Below 1 it is a lower gain margin (conditionally stable loop).
+    pub gain_margin: Option<f64>,
+    /// Frequency of that phase crossover, rad/s.
+    pub phase_crossover_rad_s: Option<f64>,
+    /// Phase margin, degrees (`None`: `|L|` never crosses 1).
+    pub phase_margin_deg: Option<f64>,
+    /// Gain crossover frequency of that margin, rad/s.
+    pub gain_crossover_rad_s: Option<f64>,
+    /// Delay margin, s (`None`: infinite).
+    pub delay_margin_s: Option<f64>,
+    /// Closed-loop -3 dB bandwidth, rad/s.
+    pub bandwidth_rad_s: Option<f64>,
+    /// Sensitivity peak `M_s = max |1/(1 + L)|`.
+    pub sensitivity_peak: f64,
+    /// Where `M_s` is reached, rad/s.
+    pub sensitivity_peak_rad_s: f64,
+}
+
+impl LoopFigures {
+    /// Figures of the loop `l` on `grid`, with the given closed-loop stability.
+    pub fn of(l: impl Fn(f64) -> Complex<f64> + Copy, grid: &FreqGrid, stable: bool) -> Self {
+        let m = margins::margins(l, grid);
+        let s = margins::sensitivity_peak(l, grid);
+        let finite = |x: f64| x.is_finite().then_some(x);
+        LoopFigures {
+            stable,
+            gain_margin: m.gain_margin.map(|c| c.gain_margin),
+            phase_crossover_rad_s: m.gain_margin.map(|c| c.omega_rad_s),
+            phase_margin_deg: m.phase_margin.map(|c| c.phase_margin_deg),
+            gain_crossover_rad_s: m.phase_margin.map(|c| c.omega_rad_s),
+            delay_margin_s: finite(m.delay_margin_s),
+            bandwidth_rad_s: margins::closed_loop_bandwidth(l, grid),
+            sensitivity_peak: s.ms,
+            sensitivity_peak_rad_s: s.omega_rad_s,
+        }
+    }
+
+    /// Gain margin in dB (`None` if infinite).
+    pub fn gain_margin_db(&self) -> Option<f64> {
+        self.gain_margin.map(|g| 20.0 * g.log10())
+    }
+}
+
+/// Where a PI design point lies against a stability region.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RegionCheck {
+    /// How the bound was found: `eq. (14)` or `numeric (closed-loop poles)`.
+    pub method: &'static str,
+    /// Proportional gain of the design point.
+    pub kp: f64,
+    /// Integral gain of the design point.
+    pub ki: f64,
+    /// The largest stable `K_i` at `kp` (`None`: no `K_i > 0` is stable at `kp`).
+    pub ki_max: Option<f64>,
+    /// `ki / ki_max` (infinite when `ki_max` is `None`).
+    pub ki_ratio: f64,
+    /// `ki_ratio < 1`.
+    pub inside: bool,
+}
+
+impl RegionCheck {
+    fn new(method: &'static str, kp: f64, ki: f64, ki_max: Option<f64>) -> Self {
+        let ki_ratio = ki_max.map_or(f64::INFINITY, |m| ki / m);
+        RegionCheck {
+            method,
+            kp,
+            ki,
+            ki_max,
+            ki_ratio,
+            inside: ki_ratio < 1.0,
+        }
+    }
+}
+
+/// One loop, continuous and sampled.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoopAnalysis {
+    /// Identifier (module table).
+    pub name: &'static str,
+    /// The model in words and symbols.
+    pub model: &'static str,
+    /// Open-loop numerator, descending powers of `s`.
+    pub num_desc: Vec<f64>,
+    /// Open-loop denominator, descending powers of `s`.
+    pub den_desc: Vec<f64>,
+    /// Continuous closed-loop poles `[re, im]`, 1/s.
+    pub closed_loop_poles: Vec<[f64; 2]>,
+    /// Continuous figures.
+    pub continuous: LoopFigures,
+    /// Sampled figures at `sample_time_s`.
+    pub sampled: LoopFigures,
+    /// Largest `|z|` of the sampled closed-loop poles (< 1 stable).
+    pub sampled_pole_radius: f64,
+    /// Phase margin lost by sampling, degrees (continuous minus sampled).
+    pub phase_margin_loss_deg: Option<f64>,
+    /// PI design point against the continuous stability region (PI loops only).
+    pub region: Option<RegionCheck>,
+    /// The same against the sampled loop's numeric region (PI loops only).
+    pub region_sampled: Option<RegionCheck>,
+    /// Anything a reader must know (e.g. a schedule's standstill gain).
+    pub notes: Vec<String>,
+}
+
+/// Predicted hunting limit cycle (11) for one direction.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HuntingPrediction {
+    /// `positive` or `negative`.
+    pub direction: &'static str,
+    /// Static friction of that direction, N m.
+    pub f_s_nm: f64,
+    /// Coulomb friction of that direction, N m.
+    pub f_c_nm: f64,
+    /// Slip damping ratio with the fine gains (`J_max`, that direction's `F_v`).
+    pub slip_damping: f64,
+    /// The estimate: amplitude, period and overshoot `M`.
+    pub estimate: paper::HuntingEstimate,
+}
+
+/// Everything for one axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AxisReport {
+    /// `azimuth` or `elevation`.
+    pub axis: &'static str,
+    /// Position plant (6).
+    pub position_plant: paper::PositionPlant,
+    /// Rate plant `K/(tau s + 1)`.
+    pub velocity_plant: paper::VelocityPlant,
+    /// The loops (module table), those of the configured inertial law.
+    pub loops: Vec<LoopAnalysis>,
+    /// Hunting per direction (`None` entries are left out: `F_s <= F_c`).
+    pub hunting: Vec<HuntingPrediction>,
+}
+
+/// The report of both axes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlatformReport {
+    /// Controller sample time, s.
+    pub sample_time_s: f64,
+    /// `[azimuth, elevation]`.
+    pub axes: Vec<AxisReport>,
+}
+
+impl PlatformReport {
+    /// Every design point outside its stable region: `(axis, loop, check)`.
+    pub fn outside_points(&self) -> Vec<(&'static str, &'static str, RegionCheck)> {
+        let mut out = Vec::new();
+        for a in &self.axes {
+            for l in &a.loops {
+                for r in [l.region, l.region_sampled].into_iter().flatten() {
+                    if !r.inside {
+                        out.push((a.axis, l.name, r));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The largest `K_i` of a stability interval `(0, K_i,max)` at fixed `K_p`:
+/// `stable(ki)` tested from `reference` (a guess of the bound) by doubling or
+/// halving to bracket the loss of stability, then bisection to relative 1e-6.
+/// `None` if unstable already at `1e-9 reference` or still stable at `2^40 reference`.
+pub fn ki_limit(stable: impl Fn(f64) -> bool, reference: f64) -> Option<f64> {
+    let r = if reference.is_finite() && reference > 0.0 {
+        reference
+    } else {
+        1.0
+    };
+    if !stable(1e-9 * r) {
+        return None;
+    }
+    let (mut lo, mut hi);
+    if stable(r) {
+        lo = r;
+        hi = 2.0 * r;
+        let mut n = 0;
+        while stable(hi) {
+            lo = hi;
+            hi *= 2.0;
+            n += 1;
+            if n > 40 {
+                return None;
+            }
+        }
+    } else {
+        hi = r;
+        lo = 0.5 * r;
+        while !stable(lo) {
+            hi = lo;
+            lo *= 0.5;
+        }
+    }
+    while hi / lo - 1.0 > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        if stable(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+fn poles_of(tf: &Tf) -> Result<Vec<Complex<f64>>, DesignError> {
+    tf.closed_loop_poles()
+}
+
+fn stable_c(p: &[Complex<f64>]) -> bool {
+    p.iter().all(|z| z.re < 0.0)
+}
+
+fn radius(p: &[Complex<f64>]) -> f64 {
+    p.iter().map(|z| z.norm()).fold(0.0, f64::max)
+}
+
+/// The sampled closed loops in state space, for their poles: polynomial
+/// transfer-function products cancel poles and zeros only up to rounding, and at
+/// 1 kHz every pole crowds near `z = 1`, so a cancelled integrator shows up as a
+/// spurious root at `|z| = 1 + 1e-6`. The state-space closed loop has no
+/// cancelled modes. Conventions as the loops' transfer functions: exact ZOH,
+/// forward-Euler PIs `x+ = x + T e`, `out = K_p e + K_i x`, one sample of delay.
+mod sampled_ss {
+    use azel_plant::sensors::GyroParams;
+    use nalgebra::{DMatrix, DVector, RowDVector};
+
+    use crate::error::DesignError;
+    use crate::tf::StateSpace;
+
+    fn zoh(
+        a: DMatrix<f64>,
+        b: DVector<f64>,
+        ts: f64,
+    ) -> Result<(DMatrix<f64>, DVector<f64>), DesignError> {
+        let n = a.nrows();
+        let d = StateSpace {
+            a,
+            b,
+            c: RowDVector::zeros(n),
+            d: 0.0,
+        }
+        .c2d_zoh(ts)?;
+        Ok((d.ad, d.bd))
+    }
+
+    fn radius(m: &DMatrix<f64>) -> f64 {
+        m.complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
+    }
+
+    /// Position loop (PD when `ki = 0`): states `[q, qdot, delay, integral]`.
+    pub fn position(
+        k: f64,
+        a: f64,
+        kp: f64,
+        ki: f64,
+        kd: f64,
+        ts: f64,
+    ) -> Result<f64, DesignError> {
+        let (ad, bd) = zoh(
+            DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, -a]),
+            DVector::from_vec(vec![0.0, k]),
+            ts,
+        )?;
+        let mut m = DMatrix::zeros(4, 4);
+        m.view_mut((0, 0), (2, 2)).copy_from(&ad);
+        m.view_mut((0, 2), (2, 1)).copy_from(&bd);
+        // delay+ = u_c = -K_p q - K_d qdot + K_i x_i
+        m[(2, 0)] = -kp;
+        m[(2, 1)] = -kd;
+        m[(2, 3)] = ki;
+        // x_i+ = x_i - T q
+        m[(3, 0)] = -ts;
+        m[(3, 3)] = 1.0;
+        if ki == 0.0 {
+            // A PD has no integrator: its state would be an unobservable mode at z = 1.
+            return Ok(radius(&m.view((0, 0), (3, 3)).into_owned()));
+        }
+        Ok(radius(&m))
+    }
+
+    /// The cascade: states `[v, g, gdot, delay, inner integral, outer integral]`.
+    #[allow(clippy::too_many_arguments)] // plant, gyro and two PIs, named
+    pub fn cascade(
+        k: f64,
+        tau: f64,
+        gyro: &GyroParams,
+        ikp: f64,
+        iki: f64,
+        okp: f64,
+        oki: f64,
+        ts: f64,
+    ) -> Result<f64, DesignError> {
+        let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
+        let a = DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                -1.0 / tau,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                wg * wg,
+                -wg * wg,
+                -2.0 * dg * wg,
+            ],
+        );
+        let (ad, bd) = zoh(a, DVector::from_vec(vec![k / tau, 0.0, 0.0]), ts)?;
+        let mut m = DMatrix::zeros(6, 6);
+        m.view_mut((0, 0), (3, 3)).copy_from(&ad);
+        m.view_mut((0, 3), (3, 1)).copy_from(&bd);
+        // r = -okp g + oki x_o ; e_i = r - v ; u_c = ikp e_i + iki x_i
+        let mut e_i = RowDVector::zeros(6);
+        e_i[1] = -okp;
+        e_i[5] = oki;
+        e_i[0] = -1.0;
+        let mut uc = &e_i * ikp;
+        uc[4] += iki;
+        m.row_mut(3).copy_from(&uc);
+        let mut xi = &e_i * ts;
+        xi[4] += 1.0;
+        m.row_mut(4).copy_from(&xi);
+        m[(5, 1)] = -ts;
+        m[(5, 5)] = 1.0;
+        Ok(radius(&m))
+    }
+
+    /// The inner rate loop: states `[v, delay, integral]`.
+    pub fn inner(k: f64, tau: f64, kp: f64, ki: f64, ts: f64) -> Result<f64, DesignError> {
+        let (ad, bd) = zoh(
+            DMatrix::from_element(1, 1, -1.0 / tau),
+            DVector::from_element(1, k / tau),
+            ts,
+        )?;
+        let mut m = DMatrix::zeros(3, 3);
+        m[(0, 0)] = ad[(0, 0)];
+        m[(0, 1)] = bd[0];
+        m[(1, 0)] = -kp;
+        m[(1, 2)] = ki;
+        m[(2, 0)] = -ts;
+        m[(2, 2)] = 1.0;
+        Ok(radius(&m))
+    }
+}
+
+#[allow(clippy::too_many_arguments)] // one loop's every ingredient, named
+fn analysis(
+    name: &'static str,
+    model: &'static str,
+    lc: &Tf,
+    ld: impl Fn(f64) -> Complex<f64> + Copy,
+    ts: f64,
+    sampled_radius: f64,
+    region: Option<RegionCheck>,
+    region_sampled: Option<RegionCheck>,
+    notes: Vec<String>,
+) -> Result<LoopAnalysis, DesignError> {
+    let poles = poles_of(lc)?;
+    let cont = LoopFigures::of(
+        |w| lc.freq_response(w),
+        &continuous_grid(),
+        stable_c(&poles),
+    );
+    let r = sampled_radius;
+    let samp = LoopFigures::of(ld, &sampled_grid(ts)?, r < 1.0);
+    let loss = match (cont.phase_margin_deg, samp.phase_margin_deg) {
+        (Some(a), Some(b)) => Some(a - b),
+        _ => None,
+    };
+    Ok(LoopAnalysis {
+        name,
+        model,
+        num_desc: lc.num().coeffs_desc(),
+        den_desc: lc.den().coeffs_desc(),
+        closed_loop_poles: poles.iter().map(|z| [z.re, z.im]).collect(),
+        continuous: cont,
+        sampled: samp,
+        sampled_pole_radius: r,
+        phase_margin_loss_deg: loss,
+        region,
+        region_sampled,
+        notes,
+    })
+}
+
+/// A PI loop on the (14) model `g`: continuous and sampled, with both region checks.
+fn eq14_loop(
+    name: &'static str,
+    model: &'static str,
+    g: &GyroLoop,
+    kp: f64,
+    ki: f64,
+    ts: f64,
+    notes: Vec<String>,
+) -> Result<LoopAnalysis, DesignError> {
+    let lc = g.loop_tf(kp, ki)?;
+    let region = RegionCheck::new("eq. (14)", kp, ki, g.ki_max(kp));
+    let sg = SampledGyroLoop::new(g, ts, 1)?;
+    let ld = |w| sg.loop_freq_response(kp, ki, w);
+    let region_s = RegionCheck::new("numeric (sampled closed-loop poles)", kp, ki, sg.ki_max(kp));
+    let r = sg
+        .open_loop(kp, ki)?
+        .closed_loop_poles()
+        .map_or(f64::INFINITY, |p| radius(&p));
+    analysis(
+        name,
+        model,
+        &lc,
+        ld,
+        ts,
+        r,
+        Some(region),
+        Some(region_s),
+        notes,
+    )
+}
+
+/// Position loops of one axis.
+fn position_loops(
+    pp: &paper::PositionPlant,
+    g: &PositionGains<f64>,
+    ts: f64,
+) -> Result<[LoopAnalysis; 2], DesignError> {
+    let (k, a) = (pp.k, pp.a);
+    let angle = Tf::from_desc(&[k], &[1.0, a, 0.0])?;
+    let rate = Tf::from_desc(&[k], &[1.0, a])?;
+    // Sampled responses from the ZOH state spaces (well conditioned at any rate).
+    let angle_d = angle.c2d_zoh(ts)?;
+    let rate_d = rate.c2d_zoh(ts)?;
+    let sampled_pid = |kp: f64, ki: f64, kd: f64| {
+        let (angle_d, rate_d) = (&angle_d, &rate_d);
+        move |w: f64| {
+            let z = Complex::from_polar(1.0, w * ts);
+            let c = Complex::new(kp, 0.0) + ki * ts / (z - 1.0);
+            (c * angle_d.freq_response(w) + kd * rate_d.freq_response(w)) / z
+        }
+    };
+    // PD
+    let (kp, kd) = (g.kp_v_per_rad, g.kd_v_s_per_rad);
+    let pd_c = Tf::from_desc(&[k * kd, k * kp], &[1.0, a, 0.0])?;
+    let pd = analysis(
+        "position_pd",
+        "PD (5)-(7): (K_d s + K_p) K/(s(s+a)), loop broken at the command",
+        &pd_c,
+        sampled_pid(kp, 0.0, kd),
+        ts,
+        sampled_ss::position(k, a, kp, 0.0, kd, ts)?,
+        None,
+        None,
+        vec![],
+    )?;
+    // Fine PID
+    let (kp, ki, kd) = (
+        g.kp_fine_v_per_rad,
+        g.ki_fine_v_per_rad_s,
+        g.kd_fine_v_s_per_rad,
+    );
+    let fine_c = Tf::from_desc(&[k * kd, k * kp, k * ki], &[1.0, a, 0.0, 0.0])?;
+    // PID around K/(s(s+a)): s^3 + (a + K K_d) s^2 + K K_p s + K K_i, Routh K_i < K_p (a + K K_d).
+    let routh = kp * (a + k * kd);
+    let region = RegionCheck::new("Routh: K_i < K_p (a + K K_d)", kp, ki, Some(routh));
+    let stable_d = |ki: f64| sampled_ss::position(k, a, kp, ki, kd, ts).is_ok_and(|r| r < 1.0);
+    let region_s = RegionCheck::new(
+        "numeric (sampled closed-loop poles)",
+        kp,
+        ki,
+        ki_limit(stable_d, routh),
+    );
+    let fine = analysis(
+        "position_fine_pid",
+        "fine PID inside the ellipse (10): (K_d s^2 + K_p s + K_i) K/(s^2 (s+a)), the axis slipping (no stiction)",
+        &fine_c,
+        sampled_pid(kp, ki, kd),
+        ts,
+        sampled_ss::position(k, a, kp, ki, kd, ts)?,
+        Some(region),
+        Some(region_s),
+        vec![],
+    )?;
+    Ok([pd, fine])
+}
+
+/// Cascade loops of one axis: inner PI, outer on the (14) model, cascade as built.
+fn cascade_loops(
+    vp: &paper::VelocityPlant,
+    c: &azel_control::CascadeGains<f64>,
+    gyro: &GyroParams,
+    ts: f64,
+) -> Result<Vec<LoopAnalysis>, DesignError> {
+    let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
+    let rate = Tf::from_desc(&[vp.k], &[vp.tau_s, 1.0])?;
+    let gyro_tf = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * dg * wg, wg * wg])?;
+    let (ikp, iki) = (c.inner_kp_v_s_per_rad, c.inner_ki_v_per_rad);
+    let inner_c = Tf::pi(ikp, iki).series(&rate);
+    let ci = DiscreteTf::pi_forward_euler(ikp, iki, ts)?;
+    let p_tach = rate.c2d_zoh(ts)?;
+    let p_gyro = rate.series(&gyro_tf).c2d_zoh(ts)?;
+    // z^-1 C_i(z) at z = e^{jwT}
+    let cid = |w: f64| ci.freq_response(w) / Complex::from_polar(1.0, w * ts);
+    let inner_d = |w: f64| cid(w) * p_tach.freq_response(w);
+    let inner = analysis(
+        "inner_rate_pi",
+        "inner PI (12)-(13) on the tachometer: (K_p + K_i/s) K/(tau s + 1)",
+        &inner_c,
+        inner_d,
+        ts,
+        sampled_ss::inner(vp.k, vp.tau_s, ikp, iki, ts)?,
+        None,
+        None,
+        vec![],
+    )?;
+    let wb = inner
+        .continuous
+        .bandwidth_rad_s
+        .ok_or(DesignError::Infeasible {
+            name: "inner_bandwidth",
+            value: f64::NAN,
+            reason: "the closed inner loop's |T| never falls below -3 dB on the grid",
+        })?;
+    // Outer design point: the moving-axis gain of the schedule, and its standstill value.
+    let kp = c.outer_kp_small;
+    let ki_pts = c.outer_ki_schedule.points();
+    let ki = ki_pts.last().map_or(c.outer_ki_large_per_s, |p| p.ki_per_s);
+    let ki_standstill = c.outer_ki_schedule.ki_at(0.0);
+    let g = GyroLoop::new(wb, wb, wg, dg)?;
+    let mut notes = vec![format!(
+        "design point = the schedule's moving-axis K_i; at standstill K_i = {ki_standstill:.6} ({:.3} of (14)): the axis is stuck there and the linear model does not hold",
+        g.ki_max(kp).map_or(f64::INFINITY, |m| ki_standstill / m)
+    )];
+    if (c.outer_kp_large - kp).abs() > 0.0 || (c.outer_ki_large_per_s - ki).abs() > 0.0 {
+        notes.push(format!(
+            "large-reference region gains differ: K_p = {}, K_i = {} (not analysed separately)",
+            c.outer_kp_large, c.outer_ki_large_per_s
+        ));
+    }
+    let outer = eq14_loop(
+        "outer_eq14_model",
+        "outer PI on the paper's (14) model: (K_p + K_i/s) w_b/(s + w_b) x gyro (4), w_b the inner -3 dB bandwidth",
+        &g,
+        kp,
+        ki,
+        ts,
+        notes,
+    )?;
+    // Cascade as built.
+    let inner_closed = inner_c.feedback_unity();
+    let plant_o = inner_closed.series(&gyro_tf);
+    let casc_c = Tf::pi(kp, ki).series(&plant_o);
+    let casc_d = |w: f64| {
+        let z = Complex::from_polar(1.0, w * ts);
+        let co = Complex::new(kp, 0.0) + ki * ts / (z - 1.0);
+        co * cid(w) * p_gyro.freq_response(w) / (inner_d(w) + 1.0)
+    };
+    let stable_c_at = |ki: f64| {
+        Tf::pi(kp, ki)
+            .series(&plant_o)
+            .closed_loop_poles()
+            .is_ok_and(|p| stable_c(&p))
+    };
+    let casc_r = |ki: f64| sampled_ss::cascade(vp.k, vp.tau_s, gyro, ikp, iki, kp, ki, ts);
+    let stable_d_at = |ki: f64| casc_r(ki).is_ok_and(|r| r < 1.0);
+    let reference = g.ki_max(kp).unwrap_or(ki.max(1.0));
+    let region = RegionCheck::new(
+        "numeric (closed-loop poles)",
+        kp,
+        ki,
+        ki_limit(stable_c_at, reference),
+    );
+    let region_s = RegionCheck::new(
+        "numeric (sampled closed-loop poles)",
+        kp,
+        ki,
+        ki_limit(stable_d_at, reference),
+    );
+    let cascade = analysis(
+        "cascade_as_built",
+        "outer PI around the exact closed inner loop and the gyro: (K_p + K_i/s) T_inner(s) G_gyro(s), broken at the rate reference",
+        &casc_c,
+        casc_d,
+        ts,
+        casc_r(ki)?,
+        Some(region),
+        Some(region_s),
+        vec![],
+    )?;
+    Ok(vec![inner, outer, cascade])
+}
+
+/// The report of one axis.
+///
+/// # Errors
+/// A [`DesignError`] naming the parameter when the plant, gyro or gains are not
+/// physical (e.g. zero inertia, negative gains) or a loop cannot be analysed.
+pub fn axis_report(
+    name: &'static str,
+    axis: &AxisParams,
+    j_max_kg_m2: f64,
+    gyro: &GyroParams,
+    position: &PositionGains<f64>,
+    inertial: InertialGains<'_>,
+    sample_time_s: f64,
+) -> Result<AxisReport, DesignError> {
+    let r = axis.drive.gear_ratio;
+    let kt = axis.drive.torque_constant_nm_per_v;
+    let fv = axis.friction.viscous_min();
+    let pp = paper::position_plant(r, kt, j_max_kg_m2, fv)?;
+    let vp = paper::velocity_plant(r, kt, j_max_kg_m2, fv)?;
+    let mut loops: Vec<LoopAnalysis> = position_loops(&pp, position, sample_time_s)?.into();
+    match inertial {
+        InertialGains::Cascade(c) => loops.extend(cascade_loops(&vp, c, gyro, sample_time_s)?),
+        InertialGains::FrictionCompensation(f) => {
+            let g = GyroLoop::new(pp.k, pp.a, gyro.natural_frequency_rad_s(), gyro.damping)?;
+            loops.push(eq14_loop(
+                "friction_comp",
+                "friction-compensation PI on the gyro rate: (K_p + K_i/s) K/(s + a) x gyro (4), (14) on the raw plant",
+                &g,
+                f.kp_v_s_per_rad,
+                f.ki_v_per_rad,
+                sample_time_s,
+                vec![],
+            )?);
+        }
+    }
+    let f = &axis.friction;
+    let mut hunting = Vec::new();
+    for (direction, side) in [("positive", &f.positive), ("negative", &f.negative)] {
+        let s = StictionSide {
+            f_s_nm: side.static_nm,
+            f_c_nm: side.coulomb_nm,
+        };
+        if s.f_s_nm <= s.f_c_nm {
+            continue;
+        }
+        let zeta = paper::slip_damping_ratio(
+            j_max_kg_m2,
+            side.viscous_nm_s_per_rad,
+            r,
+            kt,
+            position.kp_fine_v_per_rad,
+            position.kd_fine_v_s_per_rad,
+        )?;
+        let estimate = paper::hunting_estimate(
+            s,
+            r,
+            kt,
+            position.kp_fine_v_per_rad,
+            position.ki_fine_v_per_rad_s,
+            zeta,
+        )?;
+        hunting.push(HuntingPrediction {
+            direction,
+            f_s_nm: s.f_s_nm,
+            f_c_nm: s.f_c_nm,
+            slip_damping: zeta,
+            estimate,
+        });
+    }
+    Ok(AxisReport {
+        axis: name,
+        position_plant: pp,
+        velocity_plant: vp,
+        loops,
+        hunting,
+    })
+}
+
+/// The inertial-mode gains of one axis, whichever law is configured.
+#[derive(Debug, Clone, Copy)]
+pub enum InertialGains<'a> {
+    /// The cascade of Fig. 4.
+    Cascade(&'a azel_control::CascadeGains<f64>),
+    /// The single loop with friction compensation.
+    FrictionCompensation(&'a azel_control::FrictionCompGains<f64>),
+}
+
+/// The report of both axes for `config` (gains as run), on `plant` with `gyro`.
+///
+/// # Errors
+/// As [`axis_report`]; [`DesignError::NotPositive`] for a bad sample time.
+///
+/// # Example
+///
+/// ```
+/// use azel_design::design::{paper_design, DesignTargets, InertialChoice};
+/// use azel_design::report::platform_report;
+/// use azel_plant::{sensors::GyroParams, FrictionModel, PlatformParams};
+///
+/// let plant = PlatformParams::paper(FrictionModel::Static);
+/// let gyro = GyroParams::default();
+/// let d = paper_design(&plant, &gyro, &DesignTargets::default())?;
+/// let r = platform_report(&plant, &gyro, &d.platform_config(InertialChoice::Cascade))?;
+/// let casc = r.axes[0].loops.iter().find(|l| l.name == "cascade_as_built").unwrap();
+/// // Sampling costs phase margin.
+/// assert!(casc.phase_margin_loss_deg.unwrap() > 0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn platform_report(
+    plant: &PlatformParams,
+    gyro: &GyroParams,
+    config: &PlatformConfig<f64>,
+) -> Result<PlatformReport, DesignError> {
+    plant.validate().map_err(|_| DesignError::Infeasible {
+        name: "plant",
+        value: f64::NAN,
+        reason: "the platform parameters are not physical (PlatformParams::validate)",
+    })?;
+    let ts = crate::error::positive("sample_time_s", config.sample_time_s)?;
+    let j_max = plant.inertia.max_kg_m2();
+    let mut axes = Vec::new();
+    for (i, name) in crate::design::AXES.iter().enumerate() {
+        let inertial = match &config.inertial {
+            InertialLaw::Cascade(c) => InertialGains::Cascade(&c[i]),
+            InertialLaw::FrictionCompensation(f) => InertialGains::FrictionCompensation(&f[i]),
+        };
+        axes.push(axis_report(
+            name,
+            plant.axes()[i],
+            j_max[i],
+            gyro,
+            &config.position[i],
+            inertial,
+            ts,
+        )?);
+    }
+    Ok(PlatformReport {
+        sample_time_s: ts,
+        axes,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{DesignTargets, InertialChoice, paper_design};
+    use azel_plant::FrictionModel;
+
+    fn paper_report(law: InertialChoice) -> PlatformReport {
+        let plant = PlatformParams::paper(FrictionModel::Static);
+        let gyro = GyroParams::default();
+        let d = paper_design(&plant, &gyro, &DesignTargets::default()).unwrap();
+        platform_report(&plant, &gyro, &d.platform_config(law)).unwrap()
+    }
+
+    #[test]
+    fn numeric_ki_limit_matches_eq14_closed_form() {
+        // Independent truths: the closed form (14) and the roots of the characteristic polynomial.
+        let g = GyroLoop::new(3.5, 0.95, 2.0 * std::f64::consts::PI * 20.0, 0.7).unwrap();
+        for kp in [0.5, 2.0, 5.0, 10.0] {
+            let exact = g.ki_max(kp).unwrap();
+            let numeric = ki_limit(
+                |ki| g.char_poly(kp, ki).roots().is_ok_and(|r| stable_c(&r)),
+                1.0,
+            )
+            .unwrap();
+            assert!(
+                (numeric / exact - 1.0).abs() < 1e-5,
+                "kp {kp}: {numeric} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn fine_pid_numeric_bound_matches_routh() {
+        // PID around K/(s(s+a)): s^3 + (a + K K_d) s^2 + K K_p s + K K_i, stable iff K_i < K_p (a + K K_d).
+        let (k, a, kp, kd) = (4.0, 1.5, 20.0, 0.8);
+        let numeric = ki_limit(
+            |ki| {
+                Tf::from_desc(&[k * kd, k * kp, k * ki], &[1.0, a, 0.0, 0.0])
+                    .unwrap()
+                    .closed_loop_poles()
+                    .is_ok_and(|p| stable_c(&p))
+            },
+            1.0,
+        )
+        .unwrap();
+        let routh = kp * (a + k * kd);
+        assert!((numeric / routh - 1.0).abs() < 1e-5, "{numeric} vs {routh}");
+    }
+
+    #[test]
+    fn paper_design_is_stable_and_inside_everywhere() {
+        for law in [
+            InertialChoice::Cascade,
+            InertialChoice::FrictionCompensation,
+        ] {
+            let r = paper_report(law);
+            for a in &r.axes {
+                for l in &a.loops {
+                    assert!(l.continuous.stable, "{} {}", a.axis, l.name);
+                    assert!(
+                        l.sampled.stable,
+                        "{} {} radius {}",
+                        a.axis, l.name, l.sampled_pole_radius
+                    );
+                    assert!(
+                        l.sampled.phase_margin_deg.is_some(),
+                        "{} {}",
+                        a.axis,
+                        l.name
+                    );
+                }
+                assert!(!a.hunting.is_empty());
+            }
+            assert!(r.outside_points().is_empty(), "{:?}", r.outside_points());
+        }
+    }
+
+    #[test]
+    fn sampled_margins_approach_continuous_as_rate_grows() {
+        let plant = PlatformParams::paper(FrictionModel::Static);
+        let gyro = GyroParams::default();
+        let d = paper_design(&plant, &gyro, &DesignTargets::default()).unwrap();
+        let mut cfg = d.platform_config(InertialChoice::Cascade);
+        let mut last = f64::INFINITY;
+        for ts in [1e-3, 1e-4, 1e-5] {
+            cfg.sample_time_s = ts;
+            let r = platform_report(&plant, &gyro, &cfg).unwrap();
+            let l = r.axes[0]
+                .loops
+                .iter()
+                .find(|l| l.name == "cascade_as_built")
+                .unwrap();
+            let loss = l.phase_margin_loss_deg.unwrap();
+            assert!(
+                loss > 0.0 && loss < last,
+                "ts {ts}: loss {loss} after {last}"
+            );
+            last = loss;
+        }
+        assert!(last < 0.2, "at 100 kHz the loss is {last} deg");
+    }
+
+    #[test]
+    fn design_point_outside_is_flagged_not_an_error() {
+        let plant = PlatformParams::paper(FrictionModel::Static);
+        let gyro = GyroParams::default();
+        let d = paper_design(&plant, &gyro, &DesignTargets::default()).unwrap();
+        let mut cfg = d.platform_config(InertialChoice::FrictionCompensation);
+        let InertialLaw::FrictionCompensation(f) = &mut cfg.inertial else {
+            unreachable!()
+        };
+        let ratio = d.axes[0].checks.friction_comp_design.ki_ratio;
+        f[0].ki_v_per_rad *= 2.0 / ratio;
+        let r = platform_report(&plant, &gyro, &cfg).unwrap();
+        let out = r.outside_points();
+        assert!(
+            out.iter().any(|(a, l, c)| *a == "azimuth"
+                && *l == "friction_comp"
+                && (c.ki_ratio - 2.0).abs() < 1e-9
+                && c.method == "eq. (14)"),
+            "{out:?}"
+        );
+        let l = r.axes[0]
+            .loops
+            .iter()
+            .find(|l| l.name == "friction_comp")
+            .unwrap();
+        assert!(!l.continuous.stable && !l.sampled.stable);
+    }
+}
