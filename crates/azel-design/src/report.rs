@@ -160,6 +160,35 @@ pub struct LoopAnalysis {
     pub region_sampled: Option<RegionCheck>,
     /// Anything a reader must know (e.g. a schedule's standstill gain).
     pub notes: Vec<String>,
+    /// Continuous open-loop response for Bode plots: `[w rad/s, |L| dB, arg L deg
+    /// (unwrapped)]` on 400 points from 1e-2 to 1e4 rad/s (not serialized).
+    #[serde(skip)]
+    pub bode_continuous: Vec<[f64; 3]>,
+    /// The sampled one, 400 points from 1e-2 rad/s to 0.999 Nyquist (not serialized).
+    #[serde(skip)]
+    pub bode_sampled: Vec<[f64; 3]>,
+}
+
+/// `[w, |L| dB, arg L deg]` of `l` on `grid`, the phase unwrapped along the grid.
+pub fn bode(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> Vec<[f64; 3]> {
+    let mut out: Vec<[f64; 3]> = Vec::with_capacity(grid.points());
+    let mut offset = 0.0;
+    for w in grid.omegas() {
+        let v = l(w);
+        let mut ph = v.arg().to_degrees() + offset;
+        if let Some(prev) = out.last() {
+            while ph - prev[2] > 180.0 {
+                ph -= 360.0;
+                offset -= 360.0;
+            }
+            while ph - prev[2] < -180.0 {
+                ph += 360.0;
+                offset += 360.0;
+            }
+        }
+        out.push([w, 20.0 * v.norm().log10(), ph]);
+    }
+    out
 }
 
 /// Predicted hunting limit cycle (11) for one direction.
@@ -445,6 +474,11 @@ fn analysis(
         region,
         region_sampled,
         notes,
+        bode_continuous: bode(|w| lc.freq_response(w), &FreqGrid::log(1e-2, 1e4, 400)?),
+        bode_sampled: bode(
+            ld,
+            &FreqGrid::log(1e-2, 0.999 * std::f64::consts::PI / ts, 400)?,
+        ),
     })
 }
 

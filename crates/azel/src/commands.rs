@@ -11,7 +11,7 @@ use azel_sim::{SimError, Summary};
 use crate::{Failure, Status};
 
 /// A scenario argument: a file, or the name of a built-in.
-enum Source {
+pub(crate) enum Source {
     File(PathBuf),
     Builtin(&'static scenario::BuiltinScenario),
 }
@@ -19,7 +19,7 @@ enum Source {
 /// Files first (a file named like a built-in is what the user means), then built-ins;
 /// an argument that looks like a path is a file even when it does not exist, so the
 /// error names it.
-fn source(arg: &str) -> Result<Source, Failure> {
+pub(crate) fn source(arg: &str) -> Result<Source, Failure> {
     let path = Path::new(arg);
     if path.is_file() {
         return Ok(Source::File(path.to_path_buf()));
@@ -38,7 +38,7 @@ fn source(arg: &str) -> Result<Source, Failure> {
     )))
 }
 
-fn load(src: &Source) -> Result<Scenario, Failure> {
+pub(crate) fn load(src: &Source) -> Result<Scenario, Failure> {
     match src {
         Source::File(p) => scenario::load_file(p),
         Source::Builtin(b) => b.load(),

@@ -13,6 +13,8 @@
 //! | 3 | the simulation diverged |
 
 mod commands;
+mod design_cmd;
+pub mod plot;
 
 use std::process::ExitCode;
 
@@ -38,6 +40,30 @@ enum Command {
         /// Exit with status 1 if any spec fails.
         #[arg(long)]
         check: bool,
+    },
+    /// Design and analyse a scenario's loops: gains with their formulas, margins
+    /// (continuous and sampled), poles, stability regions, predicted hunting.
+    Design {
+        /// A scenario file (TOML), or the name of a built-in scenario.
+        scenario: String,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write Bode plots of each loop and the Fig. 6 phase-margin maps (SVG) to DIR.
+        #[arg(long, value_name = "DIR")]
+        plot: Option<std::path::PathBuf>,
+        /// Plot file format.
+        #[arg(long, value_name = "FORMAT", default_value = "svg", value_parser = ["svg", "png"])]
+        plot_format: String,
+        /// Fig. 6 map K_p range MIN,MAX [default: the stable range of (14)].
+        #[arg(long, value_name = "MIN,MAX", value_parser = parse_range)]
+        map_kp: Option<(f64, f64)>,
+        /// Fig. 6 map K_i range MIN,MAX [default: up to 1.1 times the largest K_i,max].
+        #[arg(long, value_name = "MIN,MAX", value_parser = parse_range)]
+        map_ki: Option<(f64, f64)>,
+        /// Fig. 6 map points per axis.
+        #[arg(long, value_name = "N", default_value_t = 200)]
+        map_points: usize,
     },
     /// List the built-in scenarios, or print one to copy and edit.
     Scenarios {
@@ -88,6 +114,22 @@ fn exit_code(outcome: &Result<Status, Failure>) -> u8 {
     }
 }
 
+/// `MIN,MAX` as two finite numbers (their order is checked by the map, with a
+/// message naming the range).
+fn parse_range(s: &str) -> Result<(f64, f64), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("`{s}`: expected MIN,MAX"))?;
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{t}` is not a finite number"))
+    };
+    Ok((num(a)?, num(b)?))
+}
+
 /// Exit code for clap's own exits: 0 for `--help` and `--version`, 2 for usage errors.
 fn usage_exit_code(e: &clap::Error) -> u8 {
     if e.use_stderr() { 2 } else { 0 }
@@ -113,6 +155,25 @@ fn main() -> ExitCode {
             out,
             check,
         }) => commands::run(&scenario, out.as_deref(), check),
+        Some(Command::Design {
+            scenario,
+            json,
+            plot,
+            plot_format,
+            map_kp,
+            map_ki,
+            map_points,
+        }) => design_cmd::design(
+            &scenario,
+            &design_cmd::DesignOptions {
+                json,
+                plot,
+                plot_format,
+                map_kp,
+                map_ki,
+                map_points,
+            },
+        ),
         Some(Command::Scenarios { action: None }) => commands::list(),
         Some(Command::Scenarios {
             action: Some(ScenariosAction::Show { name, resolved }),

@@ -1,0 +1,256 @@
+//! Line charts: titled axes with units, a legend, optional log-x and horizontal
+//! limit lines; several charts can be stacked in one file ([`render_panels`]).
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{FONT, Format, PlotError, draw_err, ensure_font, format_of, palette};
+
+/// `(min, max)` of an axis.
+type Range = (f64, f64);
+
+/// One named curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend entry (also the SVG text tests look for).
+    pub name: String,
+    /// `(x, y)` points in drawing order; non-finite points break the line.
+    pub points: Vec<(f64, f64)>,
+    /// Colour; `None` takes the next of [`palette`].
+    pub color: Option<RGBColor>,
+}
+
+impl Series {
+    /// A series with the palette's colour.
+    pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            color: None,
+        }
+    }
+}
+
+/// A horizontal reference line (a spec limit, 0 dB, -180 deg).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HLine {
+    /// Legend entry.
+    pub label: String,
+    /// Height, in the y axis's unit.
+    pub y: f64,
+}
+
+/// A line chart. Axis labels should carry units, e.g. `"frequency (rad/s)"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineChart {
+    /// Title above the plot area.
+    pub title: String,
+    /// x axis label with unit.
+    pub x_label: String,
+    /// y axis label with unit.
+    pub y_label: String,
+    /// Logarithmic x axis (every x must then be > 0; others are dropped).
+    pub log_x: bool,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Horizontal lines, drawn dashed-grey with a legend entry each.
+    pub hlines: Vec<HLine>,
+    /// Size in pixels of a single chart (`render`); panels share the width.
+    pub size: (u32, u32),
+}
+
+impl LineChart {
+    /// An empty chart, 900 x 450 px, linear axes.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        LineChart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            log_x: false,
+            series: Vec::new(),
+            hlines: Vec::new(),
+            size: (900, 450),
+        }
+    }
+
+    /// Adds a horizontal limit line.
+    pub fn hline(&mut self, label: impl Into<String>, y: f64) -> &mut Self {
+        self.hlines.push(HLine {
+            label: label.into(),
+            y,
+        });
+        self
+    }
+
+    /// Writes the chart to `path` (`.svg` or `.png`).
+    ///
+    /// # Errors
+    /// [`PlotError`] for an unknown extension, no finite data, or a backend failure.
+    pub fn render(&self, path: &Path) -> Result<(), PlotError> {
+        render_panels(path, self.size, &[self])
+    }
+
+    fn ranges(&self, path: &Path) -> Result<(Range, Range), PlotError> {
+        let ok = |x: f64, y: f64| x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0);
+        let pts = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|(x, y)| ok(*x, *y));
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        for h in &self.hlines {
+            if h.y.is_finite() {
+                y0 = y0.min(h.y);
+                y1 = y1.max(h.y);
+            }
+        }
+        if x0 > x1 || y0 > y1 {
+            return Err(PlotError::Data {
+                path: path.display().to_string(),
+                reason: format!("chart `{}` has no finite points", self.title),
+            });
+        }
+        if x1 <= x0 {
+            x1 = if self.log_x { x0 * 10.0 } else { x0 + 1.0 };
+        }
+        let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 1.0 };
+        Ok(((x0, x1), (y0 - pad, y1 + pad)))
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        path: &Path,
+    ) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        let ((x0, x1), (y0, y1)) = self.ranges(path)?;
+        let e = |err| draw_err(path, err);
+        let mut b = ChartBuilder::on(area);
+        b.caption(&self.title, (FONT, 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70);
+        let keep = |x: f64, y: f64| x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0);
+        macro_rules! body {
+            ($chart:ident) => {{
+                $chart
+                    .configure_mesh()
+                    .x_desc(&self.x_label)
+                    .y_desc(&self.y_label)
+                    .label_style((FONT, 13))
+                    .axis_desc_style((FONT, 15))
+                    .draw()
+                    .map_err(e)?;
+                for (i, s) in self.series.iter().enumerate() {
+                    let c = s.color.unwrap_or_else(|| palette(i));
+                    // Split at non-finite points so gaps stay gaps.
+                    let mut segs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+                    for &(x, y) in &s.points {
+                        if keep(x, y) {
+                            segs.last_mut().expect("one segment").push((x, y));
+                        } else if !segs.last().expect("one segment").is_empty() {
+                            segs.push(Vec::new());
+                        }
+                    }
+                    let mut first = true;
+                    for seg in segs.into_iter().filter(|s| !s.is_empty()) {
+                        let a = $chart
+                            .draw_series(LineSeries::new(seg, c.stroke_width(2)))
+                            .map_err(e)?;
+                        if first {
+                            a.label(s.name.clone()).legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                            });
+                            first = false;
+                        }
+                    }
+                }
+                for h in &self.hlines {
+                    let grey = RGBColor(110, 110, 110);
+                    $chart
+                        .draw_series(DashedLineSeries::new(
+                            vec![(x0, h.y), (x1, h.y)],
+                            6,
+                            4,
+                            grey.stroke_width(1),
+                        ))
+                        .map_err(e)?
+                        .label(h.label.clone())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey));
+                }
+                $chart
+                    .configure_series_labels()
+                    .label_font((FONT, 13))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(e)?;
+            }};
+        }
+        if self.log_x {
+            let mut chart = b
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .map_err(e)?;
+            body!(chart);
+        } else {
+            let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(e)?;
+            body!(chart);
+        }
+        Ok(())
+    }
+}
+
+/// Stacks `charts` vertically in one file of `size` per panel (`.svg` or `.png`):
+/// e.g. a Bode plot's magnitude over its phase.
+///
+/// # Errors
+/// As [`LineChart::render`].
+pub fn render_panels(
+    path: &Path,
+    size: (u32, u32),
+    charts: &[&LineChart],
+) -> Result<(), PlotError> {
+    ensure_font();
+    let n = u32::try_from(charts.len().max(1)).unwrap_or(u32::MAX);
+    let total = (size.0, size.1.saturating_mul(n));
+    match format_of(path)? {
+        Format::Svg => {
+            let root = SVGBackend::new(path, total).into_drawing_area();
+            draw_all(&root, charts, path)
+        }
+        Format::Png => {
+            let root = BitMapBackend::new(path, total).into_drawing_area();
+            draw_all(&root, charts, path)
+        }
+    }
+}
+
+fn draw_all<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    charts: &[&LineChart],
+    path: &Path,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE).map_err(|e| draw_err(path, e))?;
+    let areas = root.split_evenly((charts.len().max(1), 1));
+    for (c, a) in charts.iter().zip(&areas) {
+        c.draw(a, path)?;
+    }
+    root.present().map_err(|e| draw_err(path, e))
+}
