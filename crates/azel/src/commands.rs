@@ -57,12 +57,25 @@ pub(crate) fn list() -> Result<Status, Failure> {
     out.push_str(
         "\n`azel scenarios show NAME` prints one to copy and edit; `azel run NAME` runs it.\n",
     );
+    let campaigns = azel_campaign::builtin::builtins();
+    out.push_str("\nCampaigns (`azel campaign NAME` runs one):\n");
+    for b in campaigns {
+        out.push_str(&format!("{:width$}  {}\n", b.name, b.description));
+    }
     print!("{out}");
     Ok(Status::Ok)
 }
 
 /// `azel scenarios show NAME [--resolved]`.
 pub(crate) fn show(name: &str, resolved: bool) -> Result<Status, Failure> {
+    if scenario::builtin(name).is_none()
+        && !Path::new(name).is_file()
+        && let Some(c) = azel_campaign::builtin::builtin(name)
+    {
+        // A campaign has no defaults to resolve: its text is all there is.
+        print!("{}", c.text);
+        return Ok(Status::Ok);
+    }
     let src = source(name)?;
     if resolved {
         let s = load(&src)?;

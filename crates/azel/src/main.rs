@@ -12,6 +12,7 @@
 //! | 2 | bad usage or bad input (scenario file, output folder) |
 //! | 3 | the simulation diverged |
 
+mod campaign_cmd;
 mod commands;
 
 use std::process::ExitCode;
@@ -39,6 +40,8 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// Run a Monte Carlo robustness campaign, or merge shard folders (`azel campaign merge`).
+    Campaign(campaign_cmd::CampaignArgs),
     /// List the built-in scenarios, or print one to copy and edit.
     Scenarios {
         #[command(subcommand)]
@@ -113,6 +116,7 @@ fn main() -> ExitCode {
             out,
             check,
         }) => commands::run(&scenario, out.as_deref(), check),
+        Some(Command::Campaign(args)) => campaign_cmd::campaign(args),
         Some(Command::Scenarios { action: None }) => commands::list(),
         Some(Command::Scenarios {
             action: Some(ScenariosAction::Show { name, resolved }),

@@ -257,3 +257,115 @@ fn run_diverged_exits_3_with_time_and_state() {
         .code(3)
         .stderr_has("diverged at t = ");
 }
+
+/// A two-run campaign of 0.3 s scenarios, quick enough for the CLI tests.
+const TINY_CAMPAIGN: &str = r#"
+name = "tiny"
+base = "fig10-inertial-lugre"
+duration_s = 0.3
+controllers = ["cascade", "friction-compensation"]
+runs = 4
+seed = 7
+
+[[dispersion]]
+parameter = "plant.*.friction.*.coulomb_nm"
+distribution = "uniform"
+width = 0.3
+"#;
+
+#[test]
+fn campaign_runs_shards_merges_and_resumes() {
+    let d = Dir::new();
+    d.write("c.toml", TINY_CAMPAIGN);
+    let r = d.azel(&[
+        "campaign",
+        "c.toml",
+        "--out",
+        "all",
+        "--quiet",
+        "--threads",
+        "2",
+    ]);
+    r.code(0);
+    assert!(r.stdout.contains("pass rate"), "{}", r.stdout);
+    for f in [
+        "campaign.json",
+        "runs.jsonl",
+        "summary.json",
+        "report.md",
+        "worst-cascade.toml",
+    ] {
+        assert!(d.path().join("all").join(f).is_file(), "{f}");
+    }
+    // The worst run re-runs alone with `azel run`.
+    d.azel(&["run", "all/worst-cascade.toml", "--out", "worst"])
+        .code(0);
+    // A second run into the same folder is refused; --resume finds nothing to do.
+    d.azel(&["campaign", "c.toml", "--out", "all", "--quiet"])
+        .code(2)
+        .stderr_has("--resume");
+    let r = d.azel(&["campaign", "c.toml", "--out", "all", "--quiet", "--resume"]);
+    r.code(0);
+    assert!(
+        r.stdout.contains("0 runs now (4 already done)"),
+        "{}",
+        r.stdout
+    );
+    d.azel(&[
+        "campaign", "c.toml", "--out", "s1", "--shard", "1/2", "--quiet",
+    ])
+    .code(0);
+    d.azel(&["campaign", "merge", "s1", "--out", "m"])
+        .code(2)
+        .stderr_has("missing");
+    d.azel(&[
+        "campaign", "c.toml", "--out", "s2", "--shard", "2/2", "--quiet",
+    ])
+    .code(0);
+    d.azel(&["campaign", "merge", "s1", "s2", "all", "--out", "m"])
+        .code(2)
+        .stderr_has("overlapping");
+    d.azel(&["campaign", "merge", "s1", "s2", "--out", "m"])
+        .code(0);
+    let read = |p: &str| std::fs::read_to_string(d.path().join(p)).unwrap();
+    assert_eq!(read("m/summary.json"), read("all/summary.json"));
+}
+
+#[test]
+fn campaign_bad_input_exits_2_before_running() {
+    let d = Dir::new();
+    d.write(
+        "typo.toml",
+        &TINY_CAMPAIGN.replace("coulomb_nm\"", "coulom_nm\""),
+    );
+    d.azel(&["campaign", "typo.toml", "--out", "o"])
+        .code(2)
+        .stderr_has("did you mean `plant.*.friction.*.coulomb_nm`");
+    d.write("c.toml", TINY_CAMPAIGN);
+    d.azel(&["campaign", "c.toml", "--runs", "0", "--out", "o"])
+        .code(2)
+        .stderr_has("at least 1 run");
+    d.azel(&["campaign", "c.toml", "--shard", "3/2", "--out", "o"])
+        .code(2)
+        .stderr_has("1 <= K <= N");
+    d.azel(&["campaign", "nope.toml", "--out", "o"])
+        .code(2)
+        .stderr_has("nope.toml");
+    assert!(!d.path().join("o").join("runs.jsonl").exists());
+}
+
+#[test]
+fn paper_robustness_is_listed_and_shown() {
+    let d = Dir::new();
+    let r = d.azel(&["scenarios"]);
+    r.code(0);
+    assert!(r.stdout.contains("paper-robustness"), "{}", r.stdout);
+    let r = d.azel(&["scenarios", "show", "paper-robustness"]);
+    r.code(0);
+    assert_eq!(
+        r.stdout,
+        azel_campaign::builtin::builtin("paper-robustness")
+            .unwrap()
+            .text
+    );
+}

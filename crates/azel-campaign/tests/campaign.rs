@@ -1,0 +1,234 @@
+//! Campaign reproducibility and bookkeeping.
+//!
+//! A run is a pure function of `(campaign, seed, run index)`: the thread count,
+//! the shard and the order of execution must not change a single bit of its
+//! record; resuming a killed campaign must give the same set of records as an
+//! uninterrupted one, with no run done twice; merge must refuse overlapping or
+//! incomplete shard sets; and with zero dispersion every run is the nominal run.
+//! The scenarios are short (0.5 s of the 160 s paper scenario) so the suite stays fast.
+
+use std::path::Path;
+
+use azel_campaign::run::{self, Manifest, RunOptions, Shard};
+use azel_campaign::spec::{self, Campaign};
+use azel_campaign::summary;
+
+fn campaign(runs: u64, width: f64) -> Campaign {
+    let text = format!(
+        r#"
+name = "test"
+base = "fig10-inertial-lugre"
+duration_s = 0.5
+controllers = ["cascade", "friction-compensation"]
+runs = {runs}
+seed = 42
+
+[[dispersion]]
+parameter = "plant.*.friction.*.coulomb_nm"
+distribution = "uniform"
+width = {width}
+
+[[dispersion]]
+parameter = "plant.inertia.*"
+distribution = "normal"
+width = {w2}
+
+[[dispersion]]
+parameter = "sensors.gyro.natural_frequency_hz"
+distribution = "log-normal"
+width = {w2}
+
+[[dispersion]]
+parameter = "base_motion.yaw[0].amplitude_rad"
+distribution = "uniform"
+spread = "absolute"
+width = {w3}
+"#,
+        w2 = width / 3.0,
+        w3 = width * 0.01,
+    );
+    spec::load_str(&text, "test.toml", None, None).unwrap()
+}
+
+fn opts(threads: usize, shard: Shard) -> RunOptions {
+    RunOptions {
+        threads: Some(threads),
+        shard,
+        resume: false,
+    }
+}
+
+fn run_into(c: &Campaign, dir: &Path, o: RunOptions) -> Vec<azel_campaign::RunRecord> {
+    run::run(c, dir, &o, &|_| {}).unwrap().records
+}
+
+#[test]
+fn thread_count_and_shards_do_not_change_any_run() {
+    let c = campaign(6, 0.3);
+    let tmp = tempfile::tempdir().unwrap();
+    let one = run_into(&c, &tmp.path().join("t1"), opts(1, Shard::default()));
+    let two = run_into(&c, &tmp.path().join("t2"), opts(2, Shard::default()));
+    assert_eq!(one.len(), 6);
+    assert_eq!(one, two, "1 thread vs 2 threads");
+    // Records read back from disk are bit-identical to those in memory.
+    let disk = {
+        let mut r = run::read_records(&tmp.path().join("t2/runs.jsonl"), false).unwrap();
+        r.sort_by_key(|r| r.run);
+        r
+    };
+    assert_eq!(one, disk, "records on disk");
+    // Three shards, merged, hold the same records and give the same summary.
+    let dirs: Vec<_> = (1..=3)
+        .map(|k| {
+            let d = tmp.path().join(format!("s{k}"));
+            run_into(&c, &d, opts(2, Shard { index: k, count: 3 }));
+            d
+        })
+        .collect();
+    let (c2, merged) = run::merge(&dirs, &tmp.path().join("merged")).unwrap();
+    assert_eq!(merged, one, "merged shards");
+    assert_eq!(
+        summary::summarize(&c2, &merged),
+        summary::summarize(&c, &one),
+        "summary of the merge"
+    );
+    // The samples differ between runs (the dispersion is live).
+    assert_ne!(one[0].params, one[1].params);
+}
+
+#[test]
+fn resume_completes_a_killed_campaign_without_redoing_runs() {
+    let c = campaign(6, 0.3);
+    let tmp = tempfile::tempdir().unwrap();
+    let full = run_into(&c, &tmp.path().join("full"), opts(2, Shard::default()));
+    // "Kill" midway: the folder holds runs 0, 2, 5 and a torn line.
+    let dir = tmp.path().join("killed");
+    let (_, _) = run::prepare(&c, &dir, &opts(1, Shard::default())).unwrap();
+    let mut text = String::new();
+    for i in [0, 2, 5] {
+        text.push_str(&serde_json::to_string(&run::run_one(&c, i)).unwrap());
+        text.push('\n');
+    }
+    text.push_str("{\"run\":3,\"seed\":42,\"par");
+    std::fs::write(dir.join("runs.jsonl"), text).unwrap();
+    // Without --resume the folder is refused.
+    assert!(run::run(&c, &dir, &opts(1, Shard::default()), &|_| {}).is_err());
+    let done = std::sync::Mutex::new(Vec::new());
+    let mut o = opts(2, Shard::default());
+    o.resume = true;
+    let report = run::run(&c, &dir, &o, &|r| done.lock().unwrap().push(r.run)).unwrap();
+    let mut ran = done.into_inner().unwrap();
+    ran.sort();
+    assert_eq!(ran, vec![1, 3, 4], "only the missing runs ran");
+    assert_eq!((report.already_done, report.ran), (3, 3));
+    assert_eq!(report.records, full);
+    let mut on_disk = run::read_records(&dir.join("runs.jsonl"), false).unwrap();
+    on_disk.sort_by_key(|r| r.run);
+    assert_eq!(on_disk, full, "no run twice on disk, none missing");
+    // A resume of a different campaign into the folder is refused.
+    let other = campaign(6, 0.2);
+    assert!(run::run(&other, &dir, &o, &|_| {}).is_err());
+}
+
+#[test]
+fn merge_refuses_overlapping_and_incomplete_shard_sets() {
+    let c = campaign(4, 0.3);
+    let tmp = tempfile::tempdir().unwrap();
+    let d = |n: &str| tmp.path().join(n);
+    run_into(&c, &d("a"), opts(1, Shard { index: 1, count: 2 }));
+    run_into(&c, &d("b"), opts(1, Shard { index: 2, count: 2 }));
+    run_into(&c, &d("all"), opts(1, Shard::default()));
+    let err = run::merge(&[d("a")], &d("m1")).unwrap_err().to_string();
+    assert!(err.contains("2 of 4 runs are missing"), "{err}");
+    let err = run::merge(&[d("a"), d("b"), d("all")], &d("m2"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("overlapping"), "{err}");
+    let other = campaign(4, 0.2);
+    run_into(&other, &d("x"), opts(1, Shard { index: 2, count: 2 }));
+    let err = run::merge(&[d("a"), d("x")], &d("m3"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("another campaign"), "{err}");
+    assert!(run::merge(&[d("b"), d("a")], &d("ok")).is_ok());
+}
+
+#[test]
+fn zero_dispersion_runs_are_the_nominal_run() {
+    let c = campaign(3, 0.0);
+    let tmp = tempfile::tempdir().unwrap();
+    let recs = run_into(&c, tmp.path(), opts(2, Shard::default()));
+    for (k, ctl) in c.controllers.iter().enumerate() {
+        let nominal = azel_sim::simulate(&ctl.nominal).unwrap().summary;
+        for r in &recs {
+            let x = &r.results[k];
+            assert!(r.clipped.is_empty());
+            for (axis, m) in &nominal.metrics {
+                for (name, v) in m {
+                    if v.is_finite() {
+                        assert_eq!(x.metrics[&format!("{axis}.{name}")], *v, "{axis}.{name}");
+                    }
+                }
+            }
+            assert_eq!(x.pass, nominal.pass);
+        }
+    }
+}
+
+#[test]
+fn worst_case_scenario_file_re_runs_alone() {
+    let c = campaign(3, 0.3);
+    let tmp = tempfile::tempdir().unwrap();
+    let recs = run_into(&c, tmp.path(), opts(2, Shard::default()));
+    let s = summary::write(&c, &recs, tmp.path()).unwrap();
+    let w = s.controllers[0].worst.as_ref().unwrap();
+    let again = azel_sim::load_file(tmp.path().join(&w.scenario_file)).unwrap();
+    let out = azel_sim::simulate(&again).unwrap().summary;
+    let worst = out.specs.iter().map(|v| v.value).fold(f64::MIN, f64::max);
+    assert_eq!(Some(worst), w.value);
+    // The manifest round-trips into the same campaign (what merge relies on).
+    let m = run::read_manifest(tmp.path()).unwrap();
+    assert_eq!(m, Manifest::new(&c, Shard::default()).unwrap());
+    assert_eq!(m.campaign().unwrap(), c);
+}
+
+#[test]
+fn bad_input_is_refused_before_any_run() {
+    let base = "name = \"x\"\nbase = \"fig10-inertial-lugre\"\ncontrollers = [\"cascade\"]\nruns = 2\nseed = 1\n";
+    let bad = |extra: &str| {
+        spec::load_str(&format!("{base}{extra}"), "x.toml", None, None)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = bad(
+        "[[dispersion]]\nparameter = \"plant.inertia.izz1_kg_m\"\ndistribution = \"uniform\"\nwidth = 0.1\n",
+    );
+    assert!(e.contains("did you mean `plant.inertia.izz1_kg_m2`"), "{e}");
+    assert!(e.starts_with("x.toml:7:"), "{e}");
+    let e = bad(
+        "[[dispersion]]\nparameter = \"plant.inertia.izz1_kg_m2\"\ndistribution = \"uniform\"\nwidth = 1.5\n",
+    );
+    assert!(e.contains("> 0"), "{e}");
+    let e = bad(
+        "[[dispersion]]\nparameter = \"plant.inertia.*\"\ndistribution = \"normal\"\nwidth = 0.5\n",
+    );
+    assert!(e.contains("would range over"), "{e}");
+    let e = bad(
+        "[[dispersion]]\nparameter = \"plant.inertia.*\"\ndistribution = \"gaussian\"\nwidth = 0.1\n",
+    );
+    assert!(e.contains("gaussian"), "{e}");
+    let e = bad("typo = 1\n");
+    assert!(e.contains("typo"), "{e}");
+    let e = spec::load_str(base, "x.toml", None, Some(0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--runs 0"), "{e}");
+    let e = spec::load_str(&base.replace("runs = 2", "runs = 0"), "x.toml", None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("at least 1 run"), "{e}");
+    assert!(Shard::parse("3/2").is_err());
+    assert!(Shard::parse("0/2").is_err());
+    assert!(Shard::parse("2").is_err());
+    assert_eq!(Shard::parse("2/2"), Ok(Shard { index: 2, count: 2 }));
+}
