@@ -155,8 +155,69 @@ pub struct WorstCase {
 pub struct Sensitivity {
     /// The parameter.
     pub parameter: String,
-    /// Spearman's rank correlation with the worst spec value (diverged runs rank highest).
+    /// Spearman's rank correlation with the worst spec value (diverged runs rank
+    /// highest): a monotonic influence (more friction, more error).
     pub spearman: Option<f64>,
+    /// Spearman's rank correlation of `|value - nominal|` with the worst spec value:
+    /// an influence of the mismatch in either direction (a feed-forward tuned to the
+    /// nominal suffers from any deviation), which `spearman` cannot see.
+    pub spearman_abs_deviation: Option<f64>,
+}
+
+impl Sensitivity {
+    /// The larger of the two correlations in magnitude (the ranking key).
+    pub fn strength(&self) -> f64 {
+        let a = self.spearman.map_or(0.0, f64::abs);
+        let b = self.spearman_abs_deviation.map_or(0.0, f64::abs);
+        a.max(b)
+    }
+}
+
+/// A histogram of the worst spec value over the completed runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Histogram {
+    /// Bin edges (`counts.len() + 1` of them), equal widths from the smallest to the largest value.
+    pub edges: Vec<f64>,
+    /// Runs per bin (the last bin includes its upper edge).
+    pub counts: Vec<u64>,
+}
+
+/// Bins of equal width between the smallest and largest value.
+pub fn histogram(values: &[f64], bins: usize) -> Option<Histogram> {
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if values.is_empty() || bins == 0 || !lo.is_finite() || !hi.is_finite() {
+        return None;
+    }
+    let w = if hi > lo {
+        (hi - lo) / bins as f64
+    } else {
+        1.0
+    };
+    let mut counts = vec![0; bins];
+    for v in values {
+        let k = (((v - lo) / w) as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    Some(Histogram {
+        edges: (0..=bins).map(|k| lo + w * k as f64).collect(),
+        counts,
+    })
+}
+
+/// Two controllers on the same sampled plants (common random numbers).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Paired {
+    /// The first controller.
+    pub a: String,
+    /// The second.
+    pub b: String,
+    /// Runs where `a`'s worst spec value is below `b`'s, with its interval.
+    pub a_better: Rate,
+    /// Runs where `a` passes every spec and `b` does not.
+    pub only_a_passes: u64,
+    /// Runs where `b` passes every spec and `a` does not.
+    pub only_b_passes: u64,
 }
 
 /// The summary of one controller.
@@ -178,6 +239,8 @@ pub struct ControllerSummary {
     pub metrics: BTreeMap<String, Distribution>,
     /// The worst spec value (pointing error) over completed runs.
     pub worst_spec_value: Option<Distribution>,
+    /// Histogram of the worst spec value (20 bins).
+    pub histogram: Option<Histogram>,
     /// The worst run.
     pub worst: Option<WorstCase>,
     /// Sensitivity to each dispersed parameter, strongest first.
@@ -207,6 +270,8 @@ pub struct CampaignSummary {
     pub parameters: Vec<String>,
     /// Per controller.
     pub controllers: Vec<ControllerSummary>,
+    /// The first controller against each other one, run by run.
+    pub paired: Vec<Paired>,
 }
 
 /// Summarizes sorted records (the worst scenarios are named `worst-<controller>.toml`).
@@ -271,24 +336,24 @@ pub fn summarize(c: &Campaign, records: &[RunRecord]) -> CampaignSummary {
                     params: r.params.clone(),
                 });
             let y: Vec<f64> = res.iter().map(|(_, x)| x.worst_value()).collect();
-            let mut sensitivity: Vec<Sensitivity> = parameters
+            let mut sensitivity: Vec<Sensitivity> = c
+                .dispersed
                 .iter()
-                .map(|p| {
+                .map(|d| {
                     let x: Vec<f64> = res
                         .iter()
-                        .map(|(r, _)| r.params.get(p).copied().unwrap_or(f64::NAN))
+                        .map(|(r, _)| r.params.get(&d.path).copied().unwrap_or(f64::NAN))
                         .collect();
-                    let rho = spearman(&x, &y);
+                    let dev: Vec<f64> = x.iter().map(|v| (v - d.nominal).abs()).collect();
+                    let finite = |r: f64| r.is_finite().then_some(r);
                     Sensitivity {
-                        parameter: p.clone(),
-                        spearman: rho.is_finite().then_some(rho),
+                        parameter: d.path.clone(),
+                        spearman: finite(spearman(&x, &y)),
+                        spearman_abs_deviation: finite(spearman(&dev, &y)),
                     }
                 })
                 .collect();
-            sensitivity.sort_by(|a, b| {
-                let k = |s: &Sensitivity| s.spearman.map_or(-1.0, f64::abs);
-                k(b).total_cmp(&k(a))
-            });
+            sensitivity.sort_by(|a, b| b.strength().total_cmp(&a.strength()));
             ControllerSummary {
                 controller: ctl.name.clone(),
                 runs: n,
@@ -298,8 +363,30 @@ pub fn summarize(c: &Campaign, records: &[RunRecord]) -> CampaignSummary {
                 pass,
                 metrics,
                 worst_spec_value: distribution(&worst_vals),
+                histogram: histogram(&worst_vals.iter().map(|x| x.0).collect::<Vec<_>>(), 20),
                 worst,
                 sensitivity,
+            }
+        })
+        .collect();
+    let paired = (1..c.controllers.len())
+        .map(|k| {
+            let better = records
+                .iter()
+                .filter(|r| r.results[0].worst_value() < r.results[k].worst_value())
+                .count() as u64;
+            let only = |a: usize, b: usize| {
+                records
+                    .iter()
+                    .filter(|r| r.results[a].pass && !r.results[b].pass)
+                    .count() as u64
+            };
+            Paired {
+                a: c.controllers[0].name.clone(),
+                b: c.controllers[k].name.clone(),
+                a_better: wilson(better, records.len() as u64),
+                only_a_passes: only(0, k),
+                only_b_passes: only(k, 0),
             }
         })
         .collect();
@@ -314,6 +401,7 @@ pub fn summarize(c: &Campaign, records: &[RunRecord]) -> CampaignSummary {
         runs_clipped: records.iter().filter(|r| !r.clipped.is_empty()).count() as u64,
         parameters,
         controllers,
+        paired,
     }
 }
 
@@ -372,14 +460,15 @@ pub fn report_md(s: &CampaignSummary) -> String {
     }
     let _ = writeln!(
         o,
-        "\nWorst spec value (pointing error, mrad) over completed runs:\n\n| controller | p50 | p90 | p95 | p99 | max | worst run | diverged |\n|---|---|---|---|---|---|---|---|"
+        "\nWorst spec value (pointing error, mrad) over completed runs:\n\n| controller | min | p50 | p90 | p95 | p99 | max | worst run | diverged |\n|---|---|---|---|---|---|---|---|---|"
     );
     for c in &s.controllers {
         if let Some(d) = &c.worst_spec_value {
             let _ = writeln!(
                 o,
-                "| {} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {} |",
+                "| {} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {} |",
                 c.controller,
+                d.min,
                 d.p50,
                 d.p90,
                 d.p95,
@@ -393,18 +482,34 @@ pub fn report_md(s: &CampaignSummary) -> String {
             );
         }
     }
+    for p in &s.paired {
+        let _ = writeln!(
+            o,
+            "\nRun by run on the same plants: `{}` has the smaller pointing error in {:.1} % of the runs (95 % CI {:.1} – {:.1} %); only `{}` passes in {} runs, only `{}` in {}.",
+            p.a,
+            100.0 * p.a_better.rate,
+            100.0 * p.a_better.ci95_low,
+            100.0 * p.a_better.ci95_high,
+            p.a,
+            p.only_a_passes,
+            p.b,
+            p.only_b_passes
+        );
+    }
     for c in &s.controllers {
         let _ = writeln!(
             o,
-            "\nMost influential parameters for `{}` (Spearman rank correlation with the pointing error):\n",
+            "\nMost influential parameters for `{}` (Spearman rank correlation of the pointing error with the value, and with its distance from nominal):\n",
             c.controller
         );
+        let f = |r: Option<f64>| r.map_or("n/a".into(), |r| format!("{r:+.3}"));
         for x in c.sensitivity.iter().take(5) {
             let _ = writeln!(
                 o,
-                "- `{}`: {}",
+                "- `{}`: {} (value), {} (|deviation|)",
                 x.parameter,
-                x.spearman.map_or("n/a".into(), |r| format!("{r:+.3}"))
+                f(x.spearman),
+                f(x.spearman_abs_deviation)
             );
         }
     }
@@ -457,6 +562,14 @@ mod tests {
         let all = wilson(10, 10);
         assert!((all.ci95_high - 1.0).abs() < 1e-12, "{all:?}");
         assert!(all.ci95_low > 0.69 && all.ci95_low < 0.73, "{all:?}");
+    }
+
+    #[test]
+    fn histogram_counts_every_value() {
+        let h = histogram(&[0.0, 0.5, 1.0, 1.0], 2).unwrap();
+        assert_eq!(h.counts, vec![1, 3]);
+        assert_eq!(h.edges, vec![0.0, 0.5, 1.0]);
+        assert!(histogram(&[], 3).is_none());
     }
 
     #[test]
