@@ -12,6 +12,7 @@
 //! | 2 | bad usage or bad input (scenario file, output folder) |
 //! | 3 | the simulation diverged |
 
+mod campaign_cmd;
 mod commands;
 mod design_cmd;
 pub mod plot;
@@ -65,6 +66,8 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = 200)]
         map_points: usize,
     },
+    /// Run a Monte Carlo robustness campaign, or merge shard folders (`azel campaign merge`).
+    Campaign(campaign_cmd::CampaignArgs),
     /// List the built-in scenarios, or print one to copy and edit.
     Scenarios {
         #[command(subcommand)]
@@ -174,6 +177,7 @@ fn main() -> ExitCode {
                 map_points,
             },
         ),
+        Some(Command::Campaign(args)) => campaign_cmd::campaign(args),
         Some(Command::Scenarios { action: None }) => commands::list(),
         Some(Command::Scenarios {
             action: Some(ScenariosAction::Show { name, resolved }),
