@@ -11,6 +11,7 @@
 //! | [`tf`] | continuous and discrete transfer functions, state space, exact ZOH discretization, discrete PI and delay |
 //! | [`margins`] | gain, phase and delay margins, `M_s`, closed-loop bandwidth of any loop given as `w -> L(jw)` |
 //! | [`paper`] | eqs. (6)-(14) of the paper with the unit corrections of `NOTES.md` |
+//! | [`hunting`] | a refined hunting estimate: (11) with the overshoot in the period and the slip time |
 //! | [`map`] | the phase-margin map of Fig. 6 and the boundary (14) |
 //! | [`report`] | every loop of both axes for gains as configured: margins continuous and sampled, poles, bandwidth, `M_s`, stability regions, hunting (11) |
 //!
@@ -61,6 +62,7 @@
 
 pub mod design;
 pub mod error;
+pub mod hunting;
 pub mod map;
 pub mod margins;
 pub mod paper;

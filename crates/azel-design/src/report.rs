@@ -204,6 +204,8 @@ pub struct HuntingPrediction {
     pub slip_damping: f64,
     /// The estimate: amplitude, period and overshoot `M`.
     pub estimate: paper::HuntingEstimate,
+    /// The refined estimate ([`crate::hunting`]): the overshoot in the period, plus the slip time.
+    pub refined: crate::hunting::RefinedHunting,
 }
 
 /// Everything for one axis.
@@ -746,7 +748,18 @@ pub fn axis_report(
             position.ki_fine_v_per_rad_s,
             zeta,
         )?;
+        let refined = crate::hunting::hunting_refined(
+            s,
+            r,
+            kt,
+            j_max_kg_m2,
+            side.viscous_nm_s_per_rad,
+            position.kp_fine_v_per_rad,
+            position.ki_fine_v_per_rad_s,
+            position.kd_fine_v_s_per_rad,
+        )?;
         hunting.push(HuntingPrediction {
+            refined,
             direction,
             f_s_nm: s.f_s_nm,
             f_c_nm: s.f_c_nm,

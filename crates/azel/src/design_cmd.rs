@@ -337,14 +337,22 @@ fn render_axis(out: &mut String, o: &DesignOutput, a: &AxisReport) {
     for h in &a.hunting {
         let _ = writeln!(
             out,
-            "  {:8} F_s = {:.3} N m, F_c = {:.3} N m, zeta = {:.3}, M = {:.4}: predicted amplitude {:.5} mrad, period {:.4} s",
+            "  {:8} F_s = {:.3} N m, F_c = {:.3} N m, zeta = {:.3}, M = {:.4}: predicted amplitude {:.5} mrad, period {:.4} s (11); refined period {:.4} s (stick {:.4} s + slip {:.4} s per half{})",
             h.direction,
             h.f_s_nm,
             h.f_c_nm,
             h.slip_damping,
             h.estimate.overshoot,
             1e3 * h.estimate.amplitude_rad,
-            h.estimate.period_s
+            h.estimate.period_s,
+            h.refined.period_s,
+            h.refined.stick_s,
+            h.refined.slip_s,
+            if h.refined.underdamped {
+                ""
+            } else {
+                "; zeta >= 1: no re-stick at a velocity zero, neither estimate reliable"
+            }
         );
     }
     if let Some(m) = o.simulated.iter().find(|m| m.axis == a.axis) {
