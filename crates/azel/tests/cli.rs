@@ -257,3 +257,188 @@ fn run_diverged_exits_3_with_time_and_state() {
         .code(3)
         .stderr_has("diverged at t = ");
 }
+
+// ---------------------------------------------------------------- azel design
+
+impl Run {
+    fn stdout_has(&self, fragment: &str) -> &Self {
+        assert!(
+            self.stdout.contains(fragment),
+            "azel {}: {fragment:?} not in stdout:\n{}",
+            self.args,
+            self.stdout
+        );
+        self
+    }
+}
+
+#[test]
+fn design_prints_gains_formulas_margins_and_regions() {
+    let d = Dir::new();
+    let r = d.azel(&["design", "fig10-inertial-lugre"]);
+    r.code(0)
+        .stdout_has("=== azimuth ===")
+        .stdout_has("=== elevation ===")
+        .stdout_has("position.kd_v_s_per_rad")
+        .stdout_has("eq. (9): K_d = (2 sqrt(K K_p) - a)/K")
+        .stdout_has("inputs: K = ")
+        .stdout_has("sampled 1000 Hz")
+        .stdout_has("phase margin (deg)")
+        .stdout_has("closed-loop poles")
+        .stdout_has("cascade_as_built")
+        .stdout_has("K_i/K_i,max")
+        .stdout_has("deg by sampling")
+        .stdout_has("predicted amplitude")
+        .stdout_has("every design point is inside its stable region");
+}
+
+#[test]
+fn design_json_parses_with_continuous_and_sampled_margins() {
+    let d = Dir::new();
+    let r = d.azel(&["design", "fig10-inertial-lugre", "--json"]);
+    r.code(0);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).expect("--json prints JSON");
+    assert_eq!(v["scenario"], "fig10-inertial-lugre");
+    assert!(!v["provenance"].as_array().unwrap().is_empty());
+    let axes = v["report"]["axes"].as_array().unwrap();
+    assert_eq!(axes.len(), 2);
+    for a in axes {
+        let names: Vec<&str> = a["loops"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "position_pd",
+                "position_fine_pid",
+                "inner_rate_pi",
+                "outer_eq14_model",
+                "cascade_as_built"
+            ]
+        );
+        let c = &a["loops"][4];
+        let pm_c = c["continuous"]["phase_margin_deg"].as_f64().unwrap();
+        let pm_d = c["sampled"]["phase_margin_deg"].as_f64().unwrap();
+        assert!(pm_d < pm_c, "sampled {pm_d} < continuous {pm_c}");
+        assert!(c["region_sampled"]["inside"].as_bool().unwrap());
+        assert!(!a["hunting"].as_array().unwrap().is_empty());
+    }
+}
+
+#[test]
+fn design_in_position_mode_shows_the_simulated_limit_cycle() {
+    let d = Dir::new();
+    d.azel(&["design", "fig8-position-steps"])
+        .code(0)
+        .stdout_has("simulated (last 3 s of the run): amplitude");
+}
+
+#[test]
+fn design_plot_writes_bode_and_fig6_svgs_that_parse() {
+    let d = Dir::new();
+    d.azel(&[
+        "design",
+        "fig10-inertial-lugre",
+        "--plot",
+        "plots",
+        "--map-points",
+        "40",
+    ])
+    .code(0)
+    .stdout_has("wrote ");
+    let dir = d.path().join("plots");
+    for axis in ["azimuth", "elevation"] {
+        for l in [
+            "position_pd",
+            "position_fine_pid",
+            "inner_rate_pi",
+            "outer_eq14_model",
+            "cascade_as_built",
+        ] {
+            let text = std::fs::read_to_string(dir.join(format!("bode-{axis}-{l}.svg")))
+                .unwrap_or_else(|e| panic!("bode-{axis}-{l}.svg: {e}"));
+            let doc = roxmltree::Document::parse(&text).expect("the SVG is XML");
+            let texts: Vec<&str> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("text"))
+                .filter_map(|n| n.text())
+                .map(str::trim)
+                .collect();
+            for want in [
+                "continuous",
+                "sampled 1000 Hz",
+                "magnitude (dB)",
+                "phase (deg)",
+                "frequency (rad/s)",
+            ] {
+                assert!(
+                    texts.contains(&want),
+                    "{axis} {l}: {want:?} not in {texts:?}"
+                );
+            }
+            assert!(
+                doc.descendants().any(|n| n.has_tag_name("polyline")),
+                "{axis} {l}: no curve"
+            );
+        }
+        let text = std::fs::read_to_string(dir.join(format!("fig6-map-{axis}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("the map SVG is XML");
+        let all: String = doc.descendants().filter_map(|n| n.text()).collect();
+        assert!(all.contains("boundary (14)"), "{axis}: {all}");
+        assert!(all.contains("design point"), "{axis}: {all}");
+        assert!(all.contains("phase margin (deg)"), "{axis}: {all}");
+    }
+}
+
+#[test]
+fn design_bad_input_exits_2() {
+    let d = Dir::new();
+    d.azel(&["design", "no-such-scenario"])
+        .code(2)
+        .stderr_has("no-such-scenario");
+    // Inverted and empty map ranges.
+    d.azel(&[
+        "design",
+        "fig10-inertial-lugre",
+        "--plot",
+        "p",
+        "--map-kp",
+        "5,1",
+    ])
+    .code(2)
+    .stderr_has("kp");
+    d.azel(&[
+        "design",
+        "fig10-inertial-lugre",
+        "--plot",
+        "p",
+        "--map-ki",
+        "3,3",
+    ])
+    .code(2)
+    .stderr_has("ki");
+    // A grid where every gain is unstable.
+    d.azel(&[
+        "design",
+        "fig10-inertial-lugre",
+        "--plot",
+        "p",
+        "--map-ki",
+        "1e4,2e4",
+        "--map-points",
+        "10",
+    ])
+    .code(2)
+    .stderr_has("unstable");
+    // Non-physical parameters.
+    let p = d.write(
+        "bad.toml",
+        "name = \"bad\"\nduration_s = 1.0\n[plant.inertia]\niyy2_kg_m2 = -20.0\n",
+    );
+    d.azel(&["design", p.to_str().unwrap()])
+        .code(2)
+        .stderr_has("iyy2");
+}
