@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use azel_design::design::{DesignTargets, GainProvenance, InertialChoice, paper_design};
-use azel_design::map::{GainRange, MapSpec, phase_margin_map};
-use azel_design::paper::GyroLoop;
+use azel_design::map::{GainRange, MapSpec, phase_margin_map, sampled_phase_margin_map};
+use azel_design::paper::{GyroLoop, SampledGyroLoop};
 use azel_design::report::{self, AxisReport, LoopAnalysis, PlatformReport, RegionCheck};
 use azel_sim::scenario::{ControlMode, DesignChoice, InertialLawChoice, Scenario};
 use azel_sim::{SimError, closed_loop};
@@ -460,9 +460,11 @@ fn write_plots(
         let g =
             eq14_loop_of(a, l, gyro).map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
         let path = dir.join(format!("fig6-map-{}.{}", a.axis, opts.plot_format));
-        write_map(&g, l, a.axis, &path, opts, ts)
+        let path_s = dir.join(format!("fig6-map-sampled-{}.{}", a.axis, opts.plot_format));
+        write_map(&g, l, a.axis, &path, &path_s, opts, ts)
             .map_err(|m| Failure::BadInput(format!("{}: {m}", s.name)))?;
         written.push(path.display().to_string());
+        written.push(path_s.display().to_string());
     }
     Ok(written)
 }
@@ -487,13 +489,17 @@ fn eq14_loop_of(
     }
 }
 
+/// Fig. 6 of the (14) loop `g` at `path`, and the same loop sampled at `ts`
+/// (ZOH, forward-Euler PI, one sample of delay) at `path_sampled` with its
+/// numeric boundary beside (14).
 fn write_map(
     g: &GyroLoop,
     l: &LoopAnalysis,
     axis: &str,
     path: &Path,
+    path_sampled: &Path,
     opts: &DesignOptions,
-    _ts: f64,
+    ts: f64,
 ) -> Result<(), String> {
     let n = opts.map_points.max(2);
     let (_, kp_hi) = g.kp_range();
@@ -535,35 +541,67 @@ fn write_map(
         .iter()
         .map(|b| (b.kp, b.ki_max.unwrap_or(f64::NAN)))
         .collect();
-    let mut curves = vec![Series::new("boundary (14) K_i,max(K_p)", boundary)];
-    curves[0].color = Some(plotters::style::WHITE);
-    let mut marks = Vec::new();
-    if let Some(r) = l.region {
-        marks.push(Mark {
+    let mut b14 = Series::new("boundary (14) K_i,max(K_p)", boundary);
+    b14.color = Some(plotters::style::WHITE);
+    let mark = |r: Option<RegionCheck>| {
+        r.map(|r| Mark {
             label: format!("design point (K_i/K_i,max = {:.3})", r.ki_ratio),
             x: r.kp,
             y: r.ki,
-        });
-    }
-    let values: Vec<f64> = map
-        .phase_margin_deg
-        .iter()
-        .map(|&v| if v.is_infinite() { 90.0 } else { v })
-        .collect();
-    HeatMap {
-        title: format!("Fig. 6: phase margin, {axis} {}", l.name),
+        })
+    };
+    let heat = |title: String,
+                m: azel_design::map::PhaseMap,
+                curves: Vec<Series>,
+                marks: Vec<Mark>| HeatMap {
+        title,
         x_label: "K_p".into(),
         y_label: "K_i (1/s times K_p's unit)".into(),
         value_label: "phase margin (deg)".into(),
         nan_label: "unstable".into(),
-        x: map.kp,
-        y: map.ki,
-        values,
+        values: m
+            .phase_margin_deg
+            .iter()
+            .map(|&v| if v.is_infinite() { 90.0 } else { v })
+            .collect(),
+        x: m.kp,
+        y: m.ki,
         range: Some((0.0, 90.0)),
         curves,
         marks,
         size: (900, 700),
-    }
+    };
+    let kps = map.kp.clone();
+    heat(
+        format!("Fig. 6: phase margin, {axis} {}", l.name),
+        map,
+        vec![b14.clone()],
+        mark(l.region).into_iter().collect(),
+    )
     .render(path)
+    .map_err(|e| e.to_string())?;
+    // The sampled loop: numeric boundary (closed-loop poles) beside (14).
+    let sg = SampledGyroLoop::new(g, ts, 1).map_err(|e| e.to_string())?;
+    let smap = sampled_phase_margin_map(&sg, &spec).map_err(|e| format!("sampled map: {e}"))?;
+    let sb: Vec<(f64, f64)> = kps
+        .iter()
+        .map(|&kp| (kp, sg.ki_max(kp).unwrap_or(f64::NAN)))
+        .collect();
+    let mut sb = Series::new(
+        format!("sampled boundary ({:.0} Hz, numeric)", 1.0 / ts),
+        sb,
+    );
+    sb.color = Some(plotters::style::RGBColor(255, 140, 0));
+    heat(
+        format!(
+            "Fig. 6 sampled at {:.0} Hz: phase margin, {axis} {}",
+            1.0 / ts,
+            l.name
+        ),
+        smap,
+        vec![b14, sb],
+        mark(l.region_sampled).into_iter().collect(),
+    )
+    .render(path_sampled)
     .map_err(|e| e.to_string())
 }

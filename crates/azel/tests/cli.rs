@@ -390,6 +390,15 @@ fn design_plot_writes_bode_and_fig6_svgs_that_parse() {
         assert!(all.contains("boundary (14)"), "{axis}: {all}");
         assert!(all.contains("design point"), "{axis}: {all}");
         assert!(all.contains("phase margin (deg)"), "{axis}: {all}");
+        let text =
+            std::fs::read_to_string(dir.join(format!("fig6-map-sampled-{axis}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("the sampled map SVG is XML");
+        let all: String = doc.descendants().filter_map(|n| n.text()).collect();
+        assert!(
+            all.contains("sampled boundary (1000 Hz, numeric)"),
+            "{axis}: {all}"
+        );
+        assert!(all.contains("boundary (14)"), "{axis}: {all}");
     }
 }
 
