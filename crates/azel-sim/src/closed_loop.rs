@@ -77,13 +77,30 @@ pub fn platform_config(
     scenario: &Scenario,
     control: &ControlConfig,
 ) -> Result<PlatformConfig<f64>, SimError> {
-    let mut cfg = match control.design {
-        DesignChoice::Explicit => control.gains.ok_or_else(|| SimError::Invalid {
+    let design = match control.design {
+        DesignChoice::Explicit => None,
+        DesignChoice::Paper => Some(paper_design_of(scenario, control)?),
+    };
+    platform_config_with(scenario, control, design.as_ref())
+}
+
+/// As [`platform_config`], with the paper's design already made (`design` is
+/// used when `control.design = "paper"` and ignored otherwise): a caller that
+/// also reports the design's provenance, or runs several scenarios with the same
+/// plant, designs once (`paper_design` is the costly part of the set-up).
+pub fn platform_config_with(
+    scenario: &Scenario,
+    control: &ControlConfig,
+    design: Option<&azel_design::design::PaperDesign>,
+) -> Result<PlatformConfig<f64>, SimError> {
+    let mut cfg = match (control.design, design) {
+        (DesignChoice::Explicit, _) => control.gains.ok_or_else(|| SimError::Invalid {
             field: "control.gains".into(),
             value: "(missing)".into(),
             allowed: "a [control.gains] table when design = \"explicit\"".into(),
         })?,
-        DesignChoice::Paper => paper_config(scenario, control)?,
+        (DesignChoice::Paper, Some(d)) => paper_config(d, control),
+        (DesignChoice::Paper, None) => paper_config(&paper_design_of(scenario, control)?, control),
     };
     cfg.sample_time_s = scenario.simulation.sample_period_s();
     cfg.limit_v = [
@@ -111,27 +128,30 @@ pub fn platform_config(
     Ok(cfg)
 }
 
-/// Gains designed from the scenario's plant and gyro by the paper's formulas
-/// (`azel_design::design::paper_design`), with the scenario's inertial law.
-fn paper_config(
+/// The paper's design for the scenario's plant, gyro and targets
+/// (`azel_design::design::paper_design`), its error as a scenario error.
+pub fn paper_design_of(
     scenario: &Scenario,
     control: &ControlConfig,
-) -> Result<PlatformConfig<f64>, SimError> {
-    let design = azel_design::design::paper_design(
-        &scenario.plant,
-        &scenario.sensors.gyro,
-        &control.targets,
-    )
-    .map_err(|e| SimError::Invalid {
-        field: "control.targets".into(),
-        value: "design = \"paper\"".into(),
-        allowed: format!("targets and a plant the paper's formulas can design for ({e})"),
-    })?;
+) -> Result<azel_design::design::PaperDesign, SimError> {
+    azel_design::design::paper_design(&scenario.plant, &scenario.sensors.gyro, &control.targets)
+        .map_err(|e| SimError::Invalid {
+            field: "control.targets".into(),
+            value: "design = \"paper\"".into(),
+            allowed: format!("targets and a plant the paper's formulas can design for ({e})"),
+        })
+}
+
+/// The run-time gains of a paper design with the scenario's inertial law.
+fn paper_config(
+    design: &azel_design::design::PaperDesign,
+    control: &ControlConfig,
+) -> PlatformConfig<f64> {
     let law = match control.law {
         InertialLawChoice::Cascade => azel_design::design::InertialChoice::Cascade,
         InertialLawChoice::FrictionCompensation => {
             azel_design::design::InertialChoice::FrictionCompensation
         }
     };
-    Ok(design.platform_config(law))
+    design.platform_config(law)
 }
