@@ -405,7 +405,6 @@ fn write_plots(
     let plot_err = |e: crate::plot::PlotError| Failure::BadInput(e.to_string());
     let mut written = Vec::new();
     let ts = rep.sample_time_s;
-    let gyro = &s.sensors.gyro;
     for a in &rep.axes {
         for l in &a.loops {
             let pick = |b: &[[f64; 3]], k: usize| -> Vec<(f64, f64)> {
@@ -441,7 +440,28 @@ fn write_plots(
             render_panels(&path, (900, 420), &[&m, &p]).map_err(plot_err)?;
             written.push(path.display().to_string());
         }
-        // Fig. 6 map on the loop that (14) models.
+    }
+    written.extend(
+        fig6_maps(s, rep, dir, &opts.plot_format, opts)?
+            .into_iter()
+            .map(|(_, p)| p),
+    );
+    Ok(written)
+}
+
+/// The Fig. 6 phase-margin map of each axis, on the loop that (14) models
+/// (`outer_eq14_model` for the cascade, `friction_comp` for the single loop), as
+/// `dir/fig6-map-AXIS.EXT`; returns `(axis, path)` per map written. `azel design
+/// --plot` and the scenario reports (`azel run`, `azel paper`) both draw it here.
+pub(crate) fn fig6_maps(
+    s: &Scenario,
+    rep: &PlatformReport,
+    dir: &Path,
+    ext: &str,
+    opts: &DesignOptions,
+) -> Result<Vec<(String, String)>, Failure> {
+    let mut written = Vec::new();
+    for a in &rep.axes {
         let Some(l) = a
             .loops
             .iter()
@@ -449,12 +469,12 @@ fn write_plots(
         else {
             continue;
         };
-        let g =
-            eq14_loop_of(a, l, gyro).map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
-        let path = dir.join(format!("fig6-map-{}.{}", a.axis, opts.plot_format));
-        write_map(&g, l, a.axis, &path, opts, ts)
+        let g = eq14_loop_of(a, l, &s.sensors.gyro)
+            .map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
+        let path = dir.join(format!("fig6-map-{}.{ext}", a.axis));
+        write_map(&g, l, a.axis, &path, opts, rep.sample_time_s)
             .map_err(|m| Failure::BadInput(format!("{}: {m}", s.name)))?;
-        written.push(path.display().to_string());
+        written.push((a.axis.to_string(), path.display().to_string()));
     }
     Ok(written)
 }
