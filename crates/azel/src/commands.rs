@@ -1,12 +1,11 @@
 //! The subcommands: each returns a [`Status`] or a [`Failure`]; `main` maps them to
 //! exit codes.
 
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
+use std::fs;
 use std::path::{Path, PathBuf};
 
+use azel_sim::Summary;
 use azel_sim::scenario::{self, Scenario};
-use azel_sim::{SimError, Summary};
 
 use crate::{Failure, Status};
 
@@ -102,39 +101,25 @@ pub(crate) fn run(arg: &str, out: Option<&Path>, check: bool) -> Result<Status, 
             dir.display()
         ))
     })?;
-    let output = azel_sim::simulate(&s).map_err(|e| match e {
-        SimError::Diverged { .. } => Failure::Diverged(format!("{}: {e}", s.name)),
-        other => Failure::BadInput(format!("{}: {other}", s.name)),
-    })?;
+    let prepared = crate::paper_cmd::prepare(&s, None)?;
+    let output = crate::paper_cmd::simulate(&s, &prepared)?;
     let summary_path = dir.join("summary.json");
-    write_file(&summary_path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &output.summary).map_err(std::io::Error::other)?;
-        writeln!(w)
-    })?;
     let trace_path = dir.join("trace.csv");
-    write_file(&trace_path, |w| output.trace.write_csv(w))?;
+    crate::paper_cmd::write_data(&dir, &output)?;
+    let figures = crate::paper_cmd::write_figures_and_report(&dir, &s, &output, &prepared, &[])?;
     print!("{}", render_summary(&output.summary));
     println!(
-        "wrote {} and {}",
+        "wrote {}, {}, {} figures and {}",
         summary_path.display(),
-        trace_path.display()
+        trace_path.display(),
+        figures.len(),
+        dir.join("report.html").display()
     );
     Ok(if check && !output.summary.pass {
         Status::SpecFailed
     } else {
         Status::Ok
     })
-}
-
-fn write_file(
-    path: &Path,
-    body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> Result<(), Failure> {
-    let fail =
-        |e: std::io::Error| Failure::BadInput(format!("{}: cannot write: {e}", path.display()));
-    let mut w = BufWriter::new(File::create(path).map_err(fail)?);
-    body(&mut w).map_err(fail)?;
-    w.flush().map_err(fail)
 }
 
 /// The short human summary: what ran, metrics per axis, the spec table.

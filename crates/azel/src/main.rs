@@ -1,4 +1,5 @@
-//! The `azel` command-line tool: runs scenarios and lists the built-in ones.
+//! The `azel` command-line tool: reproduces the paper (`azel paper`), runs and
+//! designs scenarios, lists the built-in ones.
 //!
 //! Thin by design: loading and validation are `azel_sim::scenario`, the run is
 //! `azel_sim::simulate`; this crate parses arguments, writes the output folder,
@@ -7,14 +8,17 @@
 //!
 //! | code | meaning |
 //! |---|---|
-//! | 0 | ran (and, with `--check`, every spec passed) |
-//! | 1 | a spec failed (with `--check`) |
+//! | 0 | ran (and, for `paper` or with `--check`, every spec passed) |
+//! | 1 | a spec failed (`paper`, or `run --check`) |
 //! | 2 | bad usage or bad input (scenario file, output folder) |
 //! | 3 | the simulation diverged |
 
 mod commands;
 mod design_cmd;
+mod figures;
+mod paper_cmd;
 pub mod plot;
+mod report;
 
 use std::process::ExitCode;
 
@@ -30,7 +34,21 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scenario: write DIR/summary.json and DIR/trace.csv, print a summary.
+    /// Reproduce the paper's results: run the built-in paper scenarios, write one
+    /// folder per scenario (summary, trace, figures, report.html), DIR/summary.json
+    /// and DIR/index.html; exit 1 if any spec fails.
+    Paper {
+        /// Output folder [default: results/paper]. Must be missing, empty, or an
+        /// earlier `azel paper` output (see --force).
+        #[arg(long, value_name = "DIR")]
+        out: Option<std::path::PathBuf>,
+        /// Write into an output folder that already holds other files (only azel
+        /// paper's own files are written; the others are left alone).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Run a scenario: write DIR/summary.json, DIR/trace.csv, the figures and
+    /// DIR/report.html, print a summary.
     Run {
         /// A scenario file (TOML), or the name of a built-in scenario (`azel scenarios`).
         scenario: String,
@@ -89,7 +107,7 @@ enum ScenariosAction {
 pub(crate) enum Status {
     /// Everything asked for was done (and checked specs passed).
     Ok,
-    /// `--check` was given and a spec failed.
+    /// A spec failed (`azel paper`, or `azel run --check`).
     SpecFailed,
 }
 
@@ -150,6 +168,7 @@ fn main() -> ExitCode {
             let _ = Cli::command().print_help();
             Ok(Status::Ok)
         }
+        Some(Command::Paper { out, force }) => paper_cmd::paper(out.as_deref(), force),
         Some(Command::Run {
             scenario,
             out,

@@ -7,6 +7,9 @@ use std::process::Command;
 
 use azel_sim::scenario::{builtin, builtins, load_str};
 
+#[path = "cli/paper.rs"]
+mod paper;
+
 /// A temporary folder to work in (deleted on drop).
 struct Dir {
     tmp: tempfile::TempDir,

@@ -1,0 +1,474 @@
+//! `azel paper [--out DIR] [--force]`: the paper's results from one command, and
+//! the scenario folder (summary, trace, figures, report) that `azel run` writes too.
+//!
+//! # The output folder
+//!
+//! Checked before any simulation runs, so nothing is computed for a folder that
+//! cannot take it and nothing is overwritten that the user did not ask for:
+//!
+//! * missing or empty: created and written;
+//! * holding a previous `azel paper` output (the marker file [`MARKER`] is there):
+//!   refreshed — the files `azel paper` writes are rewritten, anything else the
+//!   user put there is left alone;
+//! * holding other files: exit 2 naming some of them and the flag `--force`, which
+//!   allows writing into it (again only `azel paper`'s own files are written);
+//! * not creatable or not writable: exit 2.
+//!
+//! # Cost
+//!
+//! `paper_design` is the costly part of setting a scenario up (about 0.3 s in
+//! release), so each distinct (plant, gyro, targets) is designed once and shared;
+//! the designs, then the scenarios (simulation, figures, report), run in parallel
+//! threads.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use azel_control::PlatformConfig;
+use azel_design::design::PaperDesign;
+use azel_sim::closed_loop::{self, ClosedLoop};
+use azel_sim::scenario::{self, DesignChoice, Scenario};
+use azel_sim::{RunOutput, SimError, Summary};
+
+use crate::design_cmd::{DesignOptions, fig6_maps};
+use crate::figures::{self, Figure};
+use crate::report::{self, Gains, IndexEntry, ScenarioPage};
+use crate::{Failure, Status};
+
+/// The marker file that identifies a folder written by `azel paper`.
+pub(crate) const MARKER: &str = ".azel-paper";
+
+/// The paper's scenarios, in reading order, with the figures each reproduces.
+const PAPER: [(&str, &str); 4] = [
+    ("fig8-position-steps", "Figs. 8-9"),
+    ("fig10-inertial-static", "Figs. 6, 7, 10, 11"),
+    ("fig10-inertial-lugre", "Figs. 10-11, LuGre plant"),
+    ("comparison-friction-comp-lugre", "Section 4, comparison"),
+];
+/// The two runs of the comparison figure: (cascade, friction compensation).
+const COMPARISON: (&str, &str) = ("fig10-inertial-lugre", "comparison-friction-comp-lugre");
+
+/// Points per axis of the Fig. 6 maps in the reports (`azel design --plot` has its own).
+const MAP_POINTS: usize = 80;
+
+/// A scenario ready to run: its paper design (if any) and the controller config.
+pub(crate) struct Prepared {
+    pub design: Option<PaperDesign>,
+    pub config: Option<PlatformConfig<f64>>,
+}
+
+fn sim_failure(s: &Scenario, e: SimError) -> Failure {
+    match e {
+        SimError::Diverged { .. } => Failure::Diverged(format!("{}: {e}", s.name)),
+        other => Failure::BadInput(format!("{}: {other}", s.name)),
+    }
+}
+
+/// Designs (unless `design` is given) and builds the controller configuration.
+pub(crate) fn prepare(s: &Scenario, design: Option<PaperDesign>) -> Result<Prepared, Failure> {
+    let Some(control) = &s.control else {
+        return Ok(Prepared {
+            design: None,
+            config: None,
+        });
+    };
+    let design = match (control.design, design) {
+        (DesignChoice::Explicit, _) => None,
+        (DesignChoice::Paper, Some(d)) => Some(d),
+        (DesignChoice::Paper, None) => {
+            Some(closed_loop::paper_design_of(s, control).map_err(|e| sim_failure(s, e))?)
+        }
+    };
+    let config = closed_loop::platform_config_with(s, control, design.as_ref())
+        .map_err(|e| sim_failure(s, e))?;
+    Ok(Prepared {
+        design,
+        config: Some(config),
+    })
+}
+
+/// Runs a prepared scenario (the same as `azel_sim::simulate`, without designing twice).
+pub(crate) fn simulate(s: &Scenario, p: &Prepared) -> Result<RunOutput, Failure> {
+    match (&s.control, &p.config) {
+        (Some(control), Some(cfg)) => {
+            let mut source =
+                ClosedLoop::new(*cfg, control.clone()).map_err(|e| sim_failure(s, e))?;
+            azel_sim::simulate_with(s, &mut source)
+        }
+        _ => azel_sim::simulate(s),
+    }
+    .map_err(|e| sim_failure(s, e))
+}
+
+fn io_fail(path: &Path) -> impl Fn(std::io::Error) -> Failure + '_ {
+    move |e| Failure::BadInput(format!("{}: cannot write: {e}", path.display()))
+}
+
+/// Writes the figures and `report.html` of a run into `dir` (which holds or will
+/// hold its summary.json and trace.csv); returns the figures.
+pub(crate) fn write_figures_and_report(
+    dir: &Path,
+    s: &Scenario,
+    out: &RunOutput,
+    p: &Prepared,
+    extra: &[Figure],
+) -> Result<Vec<Figure>, Failure> {
+    let plot_fail = |e: crate::plot::PlotError| Failure::BadInput(format!("{}: {e}", s.name));
+    let mut figs = Vec::new();
+    // Fig. 6 first (it is the design), for inertial scenarios.
+    let inertial = s
+        .control
+        .as_ref()
+        .is_some_and(|c| c.mode == scenario::ControlMode::Inertial);
+    if let (true, Some(cfg)) = (inertial, &p.config) {
+        let rep = azel_design::report::platform_report(&s.plant, &s.sensors.gyro, cfg)
+            .map_err(|e| Failure::BadInput(format!("{}: cannot analyse the loops: {e}", s.name)))?;
+        let opts = DesignOptions {
+            plot_format: "svg".into(),
+            map_points: MAP_POINTS,
+            ..DesignOptions::default()
+        };
+        for (axis, path) in fig6_maps(s, &rep, dir, "svg", &opts)? {
+            let file = Path::new(&path)
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or(path);
+            figs.push(Figure {
+                svg: file,
+                png: None,
+                title: format!("Fig. 6: phase margin of the {axis} outer loop over (K_p, K_i)"),
+                caption: "Colour: the phase margin of the loop that (14) models (the inner \
+                          rate loop closed, PI on the gyro rate) for each gain pair; blank: \
+                          unstable. The white curve is the stability boundary (14), \
+                          K_i,max(K_p); the mark is the designed gain pair."
+                    .into(),
+            });
+        }
+    }
+    figs.extend(figures::scenario_figures(s, out, p.config.as_ref(), dir).map_err(plot_fail)?);
+    figs.extend(extra.iter().cloned());
+    let gains = match (&s.control, &p.design) {
+        (None, _) => Gains::None,
+        (Some(_), Some(d)) => Gains::Paper(&d.provenance),
+        (Some(_), None) => Gains::Explicit,
+    };
+    let page = ScenarioPage {
+        scenario: s,
+        summary: &out.summary,
+        figures: &figs,
+        gains,
+        config_json: p
+            .config
+            .as_ref()
+            .and_then(|c| serde_json::to_string_pretty(c).ok()),
+    };
+    let path = dir.join("report.html");
+    report::write_scenario_report(dir, &page).map_err(io_fail(&path))?;
+    Ok(figs)
+}
+
+/// Writes summary.json and trace.csv of a run into `dir`.
+pub(crate) fn write_data(dir: &Path, out: &RunOutput) -> Result<(), Failure> {
+    let sp = dir.join("summary.json");
+    let mut text = serde_json::to_string_pretty(&out.summary)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", sp.display())))?;
+    text.push('\n');
+    fs::write(&sp, text).map_err(io_fail(&sp))?;
+    let tp = dir.join("trace.csv");
+    let mut buf = Vec::with_capacity(out.trace.len() * 200);
+    out.trace.write_csv(&mut buf).map_err(io_fail(&tp))?;
+    fs::write(&tp, buf).map_err(io_fail(&tp))
+}
+
+/// The output-folder rule of the module doc; on success the folder exists, is
+/// writable and carries the marker.
+pub(crate) fn check_out_dir(dir: &Path, force: bool) -> Result<(), Failure> {
+    let shown = dir.display();
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(Failure::BadInput(format!(
+                "{shown}: exists and is not a folder; choose another --out"
+            )));
+        }
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .map_err(|e| Failure::BadInput(format!("{shown}: cannot read the folder: {e}")))?
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        let ours = names.iter().any(|n| n == MARKER);
+        if !names.is_empty() && !ours && !force {
+            let shown_names: Vec<&str> = names.iter().take(5).map(String::as_str).collect();
+            let more = if names.len() > 5 {
+                format!(" and {} more", names.len() - 5)
+            } else {
+                String::new()
+            };
+            return Err(Failure::BadInput(format!(
+                "{shown}: the folder already holds files azel paper did not write ({}{more}); \
+                 choose another --out, or pass --force to write into it (azel paper's own \
+                 files are then overwritten, the others left alone)",
+                shown_names.join(", ")
+            )));
+        }
+    } else {
+        fs::create_dir_all(dir).map_err(|e| {
+            Failure::BadInput(format!(
+                "{shown}: cannot create the output folder ({e}); choose another --out"
+            ))
+        })?;
+    }
+    let marker = dir.join(MARKER);
+    fs::write(
+        &marker,
+        format!(
+            "written by azel {} `azel paper`; a later `azel paper --out` may refresh this folder\n",
+            env!("CARGO_PKG_VERSION")
+        ),
+    )
+    .map_err(|e| {
+        Failure::BadInput(format!(
+            "{shown}: the output folder is not writable ({e}); choose another --out"
+        ))
+    })
+}
+
+struct Done {
+    scenario: Scenario,
+    paper: &'static str,
+    out: RunOutput,
+    prepared: Prepared,
+    figures: Vec<Figure>,
+}
+
+/// `azel paper [--out DIR] [--force]`.
+pub(crate) fn paper(out: Option<&Path>, force: bool) -> Result<Status, Failure> {
+    let start = Instant::now();
+    let dir: PathBuf = out.map_or_else(|| Path::new("results").join("paper"), Path::to_path_buf);
+    check_out_dir(&dir, force)?;
+
+    let mut scenarios = Vec::new();
+    for (name, paper) in PAPER {
+        let b = scenario::builtin(name).ok_or_else(|| {
+            Failure::BadInput(format!("the built-in paper scenario `{name}` is missing"))
+        })?;
+        scenarios.push((
+            b.load().map_err(|e| Failure::BadInput(e.to_string()))?,
+            paper,
+        ));
+    }
+
+    // Distinct designs, in parallel.
+    let mut keys: Vec<usize> = Vec::new(); // index of the scenario whose design each uses
+    let mut owner = Vec::with_capacity(scenarios.len());
+    for (i, (s, _)) in scenarios.iter().enumerate() {
+        let same = keys
+            .iter()
+            .position(|&k| same_design_inputs(&scenarios[k].0, s));
+        owner.push(match same {
+            Some(j) => j,
+            None => {
+                keys.push(i);
+                keys.len() - 1
+            }
+        });
+    }
+    let designs: Vec<Option<PaperDesign>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = keys
+            .iter()
+            .map(|&k| {
+                let s = &scenarios[k].0;
+                sc.spawn(move || {
+                    let c = s.control.as_ref()?;
+                    (c.design == DesignChoice::Paper)
+                        .then(|| closed_loop::paper_design_of(s, c).ok())
+                        .flatten()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or(None))
+            .collect()
+    });
+
+    // The scenarios, in parallel.
+    let results: Vec<Result<Done, Failure>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = scenarios
+            .iter()
+            .zip(&owner)
+            .map(|((s, paper), &o)| {
+                let design = designs[o].clone();
+                let sub = dir.join(&s.name);
+                sc.spawn(move || -> Result<Done, Failure> {
+                    let prepared = prepare(s, design)?;
+                    let out = simulate(s, &prepared)?;
+                    fs::create_dir_all(&sub).map_err(io_fail(&sub))?;
+                    write_data(&sub, &out)?;
+                    Ok(Done {
+                        scenario: s.clone(),
+                        paper,
+                        out,
+                        prepared,
+                        figures: Vec::new(),
+                    })
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(Failure::BadInput("a scenario thread panicked".into())))
+            })
+            .collect()
+    });
+    let mut done = results
+        .into_iter()
+        .collect::<Result<Vec<Done>, Failure>>()?;
+
+    // The comparison figure needs two runs; it goes into the comparison's folder.
+    let find = |name: &str| done.iter().position(|d| d.scenario.name == name);
+    let mut extra: Vec<Vec<Figure>> = vec![Vec::new(); done.len()];
+    if let (Some(a), Some(b)) = (find(COMPARISON.0), find(COMPARISON.1)) {
+        let limit = done[b]
+            .scenario
+            .control
+            .as_ref()
+            .map_or(0.5, |c| c.specs.inertial_pointing_mrad);
+        let f = figures::comparison_figure(
+            [
+                ("cascade (fig10-inertial-lugre)", &done[a].out),
+                ("friction compensation", &done[b].out),
+            ],
+            limit,
+            &dir.join(&done[b].scenario.name),
+        )
+        .map_err(|e| Failure::BadInput(e.to_string()))?;
+        extra[b].push(f);
+    }
+
+    // Figures and reports, in parallel.
+    let figs: Vec<Result<Vec<Figure>, Failure>> = std::thread::scope(|sc| {
+        let handles: Vec<_> = done
+            .iter()
+            .zip(&extra)
+            .map(|(d, extra)| {
+                let sub = dir.join(&d.scenario.name);
+                sc.spawn(move || {
+                    write_figures_and_report(&sub, &d.scenario, &d.out, &d.prepared, extra)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(Failure::BadInput("a report thread panicked".into())))
+            })
+            .collect()
+    });
+    for (d, f) in done.iter_mut().zip(figs) {
+        d.figures = f?;
+    }
+
+    let summaries: Vec<&Summary> = done.iter().map(|d| &d.out.summary).collect();
+    let sp = dir.join("summary.json");
+    let mut text = serde_json::to_string_pretty(&summaries)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", sp.display())))?;
+    text.push('\n');
+    fs::write(&sp, text).map_err(io_fail(&sp))?;
+
+    let pick = |scen: &str, svg: &str| -> Option<(String, Figure)> {
+        let d = done.iter().find(|d| d.scenario.name == scen)?;
+        let f = d.figures.iter().find(|f| f.svg == svg)?;
+        Some((scen.to_string(), f.clone()))
+    };
+    let highlights: Vec<(String, Figure)> = [
+        ("fig8-position-steps", "fig8-step-responses.svg"),
+        ("fig8-position-steps", "fig9-phase-plane.svg"),
+        ("fig10-inertial-static", "fig11-inertial-position.svg"),
+        (COMPARISON.1, "comparison-inertial-position.svg"),
+    ]
+    .into_iter()
+    .filter_map(|(s, f)| pick(s, f))
+    .collect();
+    let entries: Vec<IndexEntry> = done
+        .iter()
+        .map(|d| IndexEntry {
+            summary: &d.out.summary,
+            description: &d.scenario.description,
+            paper: d.paper,
+        })
+        .collect();
+    let wall = start.elapsed().as_secs_f64();
+    let ip = dir.join("index.html");
+    report::write_index(&dir, &entries, &highlights, wall).map_err(io_fail(&ip))?;
+
+    print!("{}", verdict_table(&summaries));
+    println!(
+        "wrote {} (open index.html) in {:.2} s",
+        dir.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(if summaries.iter().all(|s| s.pass) {
+        Status::Ok
+    } else {
+        Status::SpecFailed
+    })
+}
+
+/// Whether two scenarios' paper designs are the same computation.
+fn same_design_inputs(a: &Scenario, b: &Scenario) -> bool {
+    match (&a.control, &b.control) {
+        (Some(ca), Some(cb)) => {
+            a.plant == b.plant && a.sensors.gyro == b.sensors.gyro && ca.targets == cb.targets
+        }
+        _ => false,
+    }
+}
+
+/// The short table `azel paper` prints.
+pub(crate) fn verdict_table(summaries: &[&Summary]) -> String {
+    let sw = summaries
+        .iter()
+        .map(|s| s.scenario.len())
+        .max()
+        .unwrap_or(8)
+        .max(8);
+    let nw = summaries
+        .iter()
+        .flat_map(|s| s.specs.iter().map(|v| v.name.len()))
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    let mut out = format!(
+        "{:sw$}  {:nw$}  {:9}  {:>10}  {:>8}  verdict\n",
+        "scenario", "spec", "axis", "value", "limit"
+    );
+    let (mut n, mut failed) = (0, 0);
+    for s in summaries {
+        for v in &s.specs {
+            n += 1;
+            if !v.pass {
+                failed += 1;
+            }
+            out.push_str(&format!(
+                "{:sw$}  {:nw$}  {:9}  {:>10}  {:>8}  {}\n",
+                s.scenario,
+                v.name,
+                v.axis,
+                format!("{:.4}", v.value),
+                format!("{} {}", v.limit, v.unit),
+                if v.pass { "pass" } else { "FAIL" }
+            ));
+        }
+    }
+    if failed == 0 {
+        out.push_str(&format!("every spec passed ({n})\n"));
+    } else {
+        out.push_str(&format!("{failed} of {n} specs FAILED\n"));
+    }
+    out
+}
