@@ -290,11 +290,13 @@ fn position_figures(
                   fine controller (PID) takes over."
             .into(),
     });
-    let f9 = "fig9-limit-cycle.svg";
-    cycle.render(&dir.join(f9))?;
+    let f9 = "fig9-limit-cycle";
+    for ext in ["svg", "png"] {
+        cycle.render(&dir.join(format!("{f9}.{ext}")))?;
+    }
     figs.push(Figure {
-        svg: f9.into(),
-        png: None,
+        svg: format!("{f9}.svg"),
+        png: Some(format!("{f9}.png")),
         title: "Fig. 9: the hunting limit cycle after settling".into(),
         caption: format!(
             "The error of each axis over the last {window} s. Static friction makes the fine \
@@ -302,11 +304,17 @@ fn position_figures(
              the dashed ±{limit} mrad lines."
         ),
     });
-    let f9p = "fig9-phase-plane.svg";
-    render_panels(&dir.join(f9p), (900, 420), &[&planes[0], &planes[1]])?;
+    let f9p = "fig9-phase-plane";
+    for ext in ["svg", "png"] {
+        render_panels(
+            &dir.join(format!("{f9p}.{ext}")),
+            (900, 420),
+            &[&planes[0], &planes[1]],
+        )?;
+    }
     figs.push(Figure {
-        svg: f9p.into(),
-        png: None,
+        svg: format!("{f9p}.svg"),
+        png: Some(format!("{f9p}.png")),
         title: "Fig. 9: phase plane (error, velocity) with the ellipse (10)".into(),
         caption: "The black curve is the commutation ellipse (10): inside it the fine \
                   controller acts. The first curve is the trajectory from the switch on; the \
@@ -381,25 +389,30 @@ fn inertial_figures(
             c.series
                 .push(Series::new(format!("{axis} K_i(speed)"), pts));
         }
-        let f = "fig7-ki-schedule.svg";
-        c.render(&dir.join(f))?;
+        let f = "fig7-ki-schedule";
+        for ext in ["svg", "png"] {
+            c.render(&dir.join(format!("{f}.{ext}")))?;
+        }
         figs.push(Figure {
-            svg: f.into(),
-            png: None,
+            svg: format!("{f}.svg"),
+            png: Some(format!("{f}.png")),
             title: "Fig. 7: the outer loop's K_i against axis speed".into(),
             caption: "With a small or zero rate reference the outer PI's integral gain is \
                       scheduled on the axis speed (tachometer): high near standstill, where \
                       friction holds the shaft, lower when the axis moves. Between the table's \
-                      points the gain is interpolated linearly; beyond them it is held."
+                      points the gain is interpolated linearly; beyond them it is held (when both axes \
+                      use the same table, their curves overlap)."
                 .into(),
         });
     }
 
-    let f10 = "fig10-inertial-rate.svg";
-    rate.render(&dir.join(f10))?;
+    let f10 = "fig10-inertial-rate";
+    for ext in ["svg", "png"] {
+        rate.render(&dir.join(format!("{f10}.{ext}")))?;
+    }
     figs.push(Figure {
-        svg: f10.into(),
-        png: None,
+        svg: format!("{f10}.svg"),
+        png: Some(format!("{f10}.png")),
         title: "Fig. 10: inertial rate under the base motion (15)".into(),
         caption: "The rate of each axis in inertial space (what the gyro should read, zero \
                   setpoint). The base rolls, pitches and yaws slowly; the axes must creep \

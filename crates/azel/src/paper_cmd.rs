@@ -139,7 +139,7 @@ pub(crate) fn write_figures_and_report(
                 png: None,
                 title: format!("Fig. 6: phase margin of the {axis} outer loop over (K_p, K_i)"),
                 caption: "Colour: the phase margin of the loop that (14) models (the inner \
-                          rate loop closed, PI on the gyro rate) for each gain pair; blank: \
+                          rate loop closed, PI on the gyro rate) for each gain pair; grey: \
                           unstable. The white curve is the stability boundary (14), \
                           K_i,max(K_p); the mark is the designed gain pair."
                     .into(),
@@ -471,4 +471,69 @@ pub(crate) fn verdict_table(summaries: &[&Summary]) -> String {
         out.push_str(&format!("{failed} of {n} specs FAILED\n"));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .expect("list")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_missing_or_empty_folder_is_taken_and_marked() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let d = tmp.path().join("a/b");
+        check_out_dir(&d, false).expect("created");
+        assert_eq!(names(&d), [MARKER]);
+        let e = tmp.path().join("empty");
+        fs::create_dir(&e).expect("mkdir");
+        check_out_dir(&e, false).expect("empty is fine");
+    }
+
+    #[test]
+    fn an_earlier_paper_output_is_refreshed_leaving_other_files_alone() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let d = tmp.path();
+        check_out_dir(d, false).expect("first");
+        fs::write(d.join("notes.txt"), "mine").expect("write");
+        check_out_dir(d, false).expect("the marker allows a refresh");
+        assert_eq!(
+            fs::read_to_string(d.join("notes.txt")).expect("kept"),
+            "mine"
+        );
+    }
+
+    #[test]
+    fn a_foreign_folder_needs_force_and_keeps_its_files() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let d = tmp.path();
+        fs::write(d.join("thesis.tex"), "x").expect("write");
+        let Err(Failure::BadInput(msg)) = check_out_dir(d, false) else {
+            panic!("a foreign folder was accepted");
+        };
+        assert!(
+            msg.contains("thesis.tex") && msg.contains("--force"),
+            "{msg}"
+        );
+        assert_eq!(names(d), ["thesis.tex"], "nothing written on refusal");
+        check_out_dir(d, true).expect("--force");
+        assert_eq!(fs::read_to_string(d.join("thesis.tex")).expect("kept"), "x");
+    }
+
+    #[test]
+    fn a_file_in_place_of_the_folder_is_refused() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let f = tmp.path().join("f");
+        fs::write(&f, "x").expect("write");
+        assert!(
+            matches!(check_out_dir(&f, true), Err(Failure::BadInput(m)) if m.contains("--out"))
+        );
+    }
 }

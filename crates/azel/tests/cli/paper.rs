@@ -319,3 +319,15 @@ fn paper_refuses_an_unwritable_folder_before_running() {
         "x"
     );
 }
+
+#[test]
+fn run_writes_the_scenarios_figures_and_report() {
+    let d = Dir::new();
+    d.azel(&["run", "fig8-position-steps", "--out", "r"])
+        .code(0);
+    let dir = d.path().join("r");
+    for (f, _) in expected_figures("fig8-position-steps") {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    check_html(&dir.join("report.html"));
+}
