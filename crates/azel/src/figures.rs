@@ -70,6 +70,13 @@ pub(crate) fn thin(points: Vec<(f64, f64)>, max_points: usize) -> Vec<(f64, f64)
     out
 }
 
+/// A dense time-series curve (thinned, drawn 1 px wide: see [`Series::width`]).
+fn trace_series(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+    let mut s = Series::new(name, thin(points, MAX_POINTS));
+    s.width = 1;
+    s
+}
+
 fn col(trace: &Trace, name: &str) -> Result<Vec<f64>, PlotError> {
     trace.column(name).ok_or_else(|| PlotError::Data {
         path: String::new(),
@@ -123,7 +130,7 @@ fn open_loop_figures(out: &RunOutput, dir: &Path) -> Result<Vec<Figure>, PlotErr
             "time (s)",
             "angle (mrad)",
         );
-        c.series.push(Series::new(
+        c.series.push(trace_series(
             format!("{axis} angle"),
             thin(
                 xy(&t, &col(&out.trace, &format!("{p}_rad"))?, 1e3),
@@ -215,7 +222,7 @@ fn position_figures(
             .filter(|(t, _)| **t >= t_end - window)
             .map(|(&t, &e)| (t, 1e3 * e))
             .collect();
-        cycle.series.push(Series::new(
+        cycle.series.push(trace_series(
             format!("{axis} error"),
             thin(settled, MAX_POINTS),
         ));
@@ -234,7 +241,7 @@ fn position_figures(
         } else {
             traj
         };
-        pp.series.push(Series::new(
+        pp.series.push(trace_series(
             format!("{axis} trajectory after the switch"),
             traj,
         ));
@@ -242,7 +249,7 @@ fn position_figures(
             .filter(|&k| t[k] >= t_end - window)
             .map(|k| (1e3 * e[k], 1e3 * v[k]))
             .collect();
-        pp.series.push(Series::new(
+        pp.series.push(trace_series(
             format!("{axis} limit cycle (last {window} s)"),
             last,
         ));
@@ -338,25 +345,25 @@ fn inertial_figures(
         .map_or(0.5, |c| c.specs.inertial_pointing_mrad);
     let mut figs = Vec::new();
 
-    let mut rate = LineChart::new(
-        "Fig. 10: inertial rate, zero setpoint, base motion (15)",
-        "time (s)",
-        "inertial rate (mrad/s)",
-    );
+    // One panel per axis: their rates differ by a factor of a few.
+    let mut rates = Vec::new();
     let mut pos = LineChart::new(
         "Fig. 11: inertial position (pointing error)",
         "time (s)",
         "inertial position (mrad)",
     );
     for (axis, p) in AXES {
-        rate.series.push(Series::new(
+        let mut rate = LineChart::new(
+            format!("Fig. 10: {axis} inertial rate, zero setpoint, base motion (15)"),
+            "time (s)",
+            "inertial rate (mrad/s)",
+        );
+        rate.series.push(trace_series(
             format!("{axis} inertial rate"),
-            thin(
-                xy(&t, &col(tr, &format!("{p}_inertial_rate_rad_s"))?, 1e3),
-                MAX_POINTS,
-            ),
+            xy(&t, &col(tr, &format!("{p}_inertial_rate_rad_s"))?, 1e3),
         ));
-        pos.series.push(Series::new(
+        rates.push(rate);
+        pos.series.push(trace_series(
             format!("{axis} inertial position"),
             thin(
                 xy(&t, &col(tr, &format!("{p}_inertial_angle_rad"))?, 1e3),
@@ -408,7 +415,11 @@ fn inertial_figures(
 
     let f10 = "fig10-inertial-rate";
     for ext in ["svg", "png"] {
-        rate.render(&dir.join(format!("{f10}.{ext}")))?;
+        render_panels(
+            &dir.join(format!("{f10}.{ext}")),
+            (900, 360),
+            &[&rates[0], &rates[1]],
+        )?;
     }
     figs.push(Figure {
         svg: format!("{f10}.svg"),
@@ -454,7 +465,7 @@ pub(crate) fn comparison_figure(
             let t = col(&out.trace, "t_s")?;
             let y = col(&out.trace, &format!("{p}_inertial_angle_rad"))?;
             c.series
-                .push(Series::new(label, thin(xy(&t, &y, 1e3), MAX_POINTS)));
+                .push(trace_series(label, thin(xy(&t, &y, 1e3), MAX_POINTS)));
         }
         c.hline(format!("spec +{limit_mrad} mrad"), limit_mrad);
         c.hline(format!("spec -{limit_mrad} mrad"), -limit_mrad);

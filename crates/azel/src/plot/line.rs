@@ -20,6 +20,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Colour; `None` takes the next of [`palette`].
     pub color: Option<RGBColor>,
+    /// Line width in pixels (default 2). Use 1 for dense, jagged traces: the
+    /// bitmap backend joins wide lines with mitres, which spike at sharp turns.
+    pub width: u32,
 }
 
 impl Series {
@@ -29,6 +32,7 @@ impl Series {
             name: name.into(),
             points,
             color: None,
+            width: 2,
         }
     }
 }
@@ -157,6 +161,7 @@ impl LineChart {
                     .map_err(e)?;
                 for (i, s) in self.series.iter().enumerate() {
                     let c = s.color.unwrap_or_else(|| palette(i));
+                    let w = s.width.max(1);
                     // Split at non-finite points so gaps stay gaps.
                     let mut segs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
                     for &(x, y) in &s.points {
@@ -169,11 +174,14 @@ impl LineChart {
                     let mut first = true;
                     for seg in segs.into_iter().filter(|s| !s.is_empty()) {
                         let a = $chart
-                            .draw_series(LineSeries::new(seg, c.stroke_width(2)))
+                            .draw_series(LineSeries::new(seg, c.stroke_width(w)))
                             .map_err(e)?;
                         if first {
                             a.label(s.name.clone()).legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                                PathElement::new(
+                                    vec![(x, y), (x + 20, y)],
+                                    c.stroke_width(w.max(2)),
+                                )
                             });
                             first = false;
                         }
