@@ -402,9 +402,10 @@ pub(crate) fn paper(out: Option<&Path>, force: bool) -> Result<Status, Failure> 
             paper: d.paper,
         })
         .collect();
+    let findings = findings(&summaries);
     let wall = start.elapsed().as_secs_f64();
     let ip = dir.join("index.html");
-    report::write_index(&dir, &entries, &highlights, wall).map_err(io_fail(&ip))?;
+    report::write_index(&dir, &entries, &highlights, &findings, wall).map_err(io_fail(&ip))?;
 
     print!("{}", verdict_table(&summaries));
     println!(
@@ -417,6 +418,76 @@ pub(crate) fn paper(out: Option<&Path>, force: bool) -> Result<Status, Failure> 
     } else {
         Status::SpecFailed
     })
+}
+
+/// The measured answers to the paper's claims, as sentences for index.html.
+fn findings(summaries: &[&Summary]) -> Vec<String> {
+    let metric = |scen: &str, axis: &str, m: &str| -> Option<f64> {
+        summaries
+            .iter()
+            .find(|s| s.scenario == scen)?
+            .metrics
+            .get(axis)?
+            .get(m)
+            .copied()
+    };
+    let pair = |scen: &str, m: &str| -> Option<String> {
+        Some(format!(
+            "{:.3} / {:.3} mrad",
+            metric(scen, "azimuth", m)?,
+            metric(scen, "elevation", m)?
+        ))
+    };
+    let mut out = Vec::new();
+    if let Some(p) = pair("fig8-position-steps", "max_error_after_settling_mrad") {
+        out.push(format!(
+            "Position mode (Figs. 8-9): after the steps the axes hunt in a limit cycle; the \
+             largest error after settling is {p} (azimuth / elevation), against the 0.2 mrad \
+             precision spec."
+        ));
+    }
+    if let (Some(s), Some(l)) = (
+        pair("fig10-inertial-static", "max_inertial_position_mrad"),
+        pair("fig10-inertial-lugre", "max_inertial_position_mrad"),
+    ) {
+        out.push(format!(
+            "Inertial mode (Figs. 10-11), cascade: the largest pointing error is {s} on the \
+             static friction model and {l} on LuGre, against the 0.5 mrad spec."
+        ));
+    }
+    if let (Some(c), Some(f)) = (
+        pair(COMPARISON.0, "max_inertial_position_mrad"),
+        pair(COMPARISON.1, "max_inertial_position_mrad"),
+    ) {
+        let worst = |scen: &str| {
+            let m = "max_inertial_position_mrad";
+            metric(scen, "azimuth", m)
+                .unwrap_or(f64::NAN)
+                .max(metric(scen, "elevation", m).unwrap_or(f64::NAN))
+        };
+        let passes = |scen: &str| summaries.iter().any(|s| s.scenario == scen && s.pass);
+        let (wc, wf) = (worst(COMPARISON.0), worst(COMPARISON.1));
+        let specs = match (passes(COMPARISON.0), passes(COMPARISON.1)) {
+            (true, true) => "both meet the spec",
+            (true, false) => "only the cascade meets the spec",
+            (false, true) => "only the friction compensation meets the spec",
+            (false, false) => "neither meets the spec",
+        };
+        let smaller = if wc < wf {
+            format!("the cascade's worst error is {:.2} times smaller", wf / wc)
+        } else {
+            format!(
+                "the friction compensation's worst error is {:.2} times smaller",
+                wc / wf
+            )
+        };
+        out.push(format!(
+            "Comparison on the LuGre plant (same base motion, zero setpoint): the cascade \
+             reaches {c}, the single loop with static friction compensation {f}. The paper \
+             claims similar results; here {specs}, and {smaller}."
+        ));
+    }
+    out
 }
 
 /// Whether two scenarios' paper designs are the same computation.

@@ -159,15 +159,16 @@ fn mode_text(s: &Scenario) -> String {
     match &s.control {
         None => "open loop (prescribed amplifier commands)".into(),
         Some(c) => format!(
-            "closed loop, {} mode, inertial law {}, gains {}",
-            match c.mode {
-                azel_sim::scenario::ControlMode::Position => "position",
-                azel_sim::scenario::ControlMode::Inertial => "inertial",
-            },
-            match c.law {
-                azel_sim::scenario::InertialLawChoice::Cascade => "cascade (Fig. 4)",
-                azel_sim::scenario::InertialLawChoice::FrictionCompensation =>
-                    "friction compensation (single loop)",
+            "closed loop, {}, gains {}",
+            match (c.mode, c.law) {
+                (azel_sim::scenario::ControlMode::Position, _) =>
+                    "position mode: PD (5) for the move, fine PID inside the ellipse (10)",
+                (_, azel_sim::scenario::InertialLawChoice::Cascade) =>
+                    "inertial mode: the cascade of Fig. 4 (inner PI on the tachometer rate, \
+                     outer scheduled PI on the gyro rate)",
+                (_, azel_sim::scenario::InertialLawChoice::FrictionCompensation) =>
+                    "inertial mode: a single PI loop on the gyro rate with static-model \
+                     friction compensation (after Altpeter 1999)",
             },
             match c.design {
                 azel_sim::scenario::DesignChoice::Paper => "designed by the paper's formulas",
@@ -340,6 +341,7 @@ pub(crate) fn write_index(
     dir: &Path,
     entries: &[IndexEntry],
     highlights: &[(String, Figure)],
+    findings: &[String],
     wall_s: f64,
 ) -> std::io::Result<()> {
     let mut out = head("azel paper: the IFAC 2001 results reproduced");
@@ -375,7 +377,15 @@ pub(crate) fn write_index(
             verdict(e.summary.pass)
         );
     }
-    out.push_str("</table>\n<h2>Specs</h2>\n");
+    out.push_str("</table>\n");
+    if !findings.is_empty() {
+        out.push_str("<h2>Findings</h2>\n<ul>\n");
+        for f in findings {
+            let _ = writeln!(out, "<li>{}</li>", esc(f));
+        }
+        out.push_str("</ul>\n");
+    }
+    out.push_str("<h2>Specs</h2>\n");
     let sums: Vec<&Summary> = entries.iter().map(|e| e.summary).collect();
     spec_table(&mut out, &sums, true);
     out.push_str("<h2>Headline figures</h2>\n<p>Each scenario's page has all of its figures, the gains with their provenance and the metrics.</p>\n");
