@@ -22,7 +22,7 @@ use azel_control::{InertialLaw, PlatformConfig};
 use azel_sim::scenario::{ControlMode, Scenario};
 use azel_sim::{RunOutput, Trace};
 
-use crate::plot::{LineChart, PlotError, Series, render_panels};
+use crate::plot::{Legend, LineChart, PlotError, Series, render_panels};
 
 /// One written figure, as the HTML report shows it.
 #[derive(Debug, Clone)]
@@ -202,6 +202,12 @@ fn position_figures(
             format!("{axis} angle q"),
             thin(xy(&t, &q, 1e3), MAX_POINTS),
         ));
+        // The step leaves the opposite corner of its end empty.
+        c.legend = if r.last().copied().unwrap_or(0.0) >= r.first().copied().unwrap_or(0.0) {
+            Legend::LowerRight
+        } else {
+            Legend::UpperRight
+        };
         let gains = config.map(|c| c.position[i]);
         let entry = gains.and_then(|g| ellipse_entry(&t, &e, &v, g.e_lim_rad, g.qdot_lim_rad_s));
         if let Some(k) = entry {
@@ -233,6 +239,7 @@ fn position_figures(
             "error r - q (mrad)",
             "velocity (mrad/s)",
         );
+        pp.legend = Legend::UpperLeft;
         let from = entry.unwrap_or(0);
         let traj: Vec<(f64, f64)> = (from..t.len()).map(|k| (1e3 * e[k], 1e3 * v[k])).collect();
         let traj = if traj.len() > 4 * MAX_POINTS {
@@ -276,6 +283,7 @@ fn position_figures(
         }
         planes.push(pp);
     }
+    cycle.legend = Legend::UpperRight;
     cycle.hline(format!("spec +{limit} mrad"), limit);
     cycle.hline(format!("spec -{limit} mrad"), -limit);
 
@@ -371,6 +379,7 @@ fn inertial_figures(
             ),
         ));
     }
+    pos.legend = Legend::UpperRight;
     pos.hline(format!("spec +{limit} mrad"), limit);
     pos.hline(format!("spec -{limit} mrad"), -limit);
 
@@ -467,6 +476,7 @@ pub(crate) fn comparison_figure(
             c.series
                 .push(trace_series(label, thin(xy(&t, &y, 1e3), MAX_POINTS)));
         }
+        c.legend = Legend::UpperRight;
         c.hline(format!("spec +{limit_mrad} mrad"), limit_mrad);
         c.hline(format!("spec -{limit_mrad} mrad"), -limit_mrad);
         charts.push(c);

@@ -206,7 +206,11 @@ pub(crate) fn write_scenario_report(dir: &Path, page: &ScenarioPage) -> std::io:
         "<p>azel reproduces the IFAC 2001 paper “Inertial stabilization controller for a 2 DOF \
          platform”: an azimuth/elevation platform on a moving vehicle, with strong friction, \
          held in position (precision 0.2 mrad) or stabilized in inertial space (pointing \
-         error at most 0.5 mrad). This page shows one simulated scenario.</p>\n",
+         error at most 0.5 mrad). This page shows one simulated scenario: what ran, \
+         whether each spec held, the figures (each with what to look at), the metrics, the \
+         controller gains with the equation each came from, and every parameter. Angles \
+         are in mrad (1 mrad = 0.057 degree), rates in mrad/s; “inertial” means measured \
+         in space rather than relative to the vehicle.</p>\n",
     );
     out.push_str("<h2>What ran</h2>\n<table>\n");
     let rows: [(&str, String); 7] = [

@@ -46,6 +46,34 @@ pub struct HLine {
     pub y: f64,
 }
 
+/// Where the legend box sits inside the plot area (pick the emptiest corner).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Top left.
+    UpperLeft,
+    /// Top right.
+    UpperRight,
+    /// Right edge, vertically centred (the default).
+    #[default]
+    MiddleRight,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+impl Legend {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
+}
+
 /// A line chart. Axis labels should carry units, e.g. `"frequency (rad/s)"`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LineChart {
@@ -63,6 +91,8 @@ pub struct LineChart {
     pub hlines: Vec<HLine>,
     /// Size in pixels of a single chart (`render`); panels share the width.
     pub size: (u32, u32),
+    /// Legend placement.
+    pub legend: Legend,
 }
 
 impl LineChart {
@@ -80,6 +110,7 @@ impl LineChart {
             series: Vec::new(),
             hlines: Vec::new(),
             size: (900, 450),
+            legend: Legend::default(),
         }
     }
 
@@ -202,6 +233,7 @@ impl LineChart {
                 }
                 $chart
                     .configure_series_labels()
+                    .position(self.legend.position())
                     .label_font((FONT, 13))
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)

@@ -25,7 +25,7 @@ mod heatmap;
 mod line;
 
 pub use heatmap::{HeatMap, Mark};
-pub use line::{LineChart, Series, render_panels};
+pub use line::{Legend, LineChart, Series, render_panels};
 
 use std::path::Path;
 use std::sync::Once;
