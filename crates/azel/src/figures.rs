@@ -518,6 +518,20 @@ mod tests {
     }
 
     #[test]
+    fn markup_characters_in_labels_leave_the_svg_well_formed() {
+        let tmp = tempfile::tempdir().expect("tmp");
+        let path = tmp.path().join("x.svg");
+        let mut c = LineChart::new("a & b < c", "t (s)", "e \"q\" (mrad)");
+        c.series
+            .push(Series::new("r > q & 'x'", vec![(0.0, 0.0), (1.0, 1.0)]));
+        c.render(&path).expect("render");
+        let text = std::fs::read_to_string(&path).expect("read");
+        let doc = roxmltree::Document::parse(&text).expect("well-formed SVG");
+        let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
+        assert!(texts.iter().any(|t| t.contains("a & b < c")), "{texts:?}");
+    }
+
+    #[test]
     fn ellipse_entry_is_found_after_leaving() {
         let t: Vec<f64> = (0..5).map(f64::from).collect();
         let e = [0.0, 2.0, 1.5, 0.5, 0.1];

@@ -192,6 +192,15 @@ fn every_summary_has_the_design_md_fields_and_honest_verdicts() {
 fn every_figure_is_an_svg_with_its_series() {
     let dir = out_dir();
     for s in SCENARIOS {
+        // Every SVG written, expected or not, parses as XML.
+        for e in std::fs::read_dir(dir.join(s)).expect("list") {
+            let path = e.expect("entry").path();
+            if path.extension().is_some_and(|x| x == "svg") {
+                let text = std::fs::read_to_string(&path).expect("read");
+                roxmltree::Document::parse(&text)
+                    .unwrap_or_else(|e| panic!("{}: not XML: {e}", path.display()));
+            }
+        }
         for (f, want) in expected_figures(s) {
             let path = dir.join(s).join(f);
             let text = std::fs::read_to_string(&path).expect("read the SVG");
