@@ -413,7 +413,6 @@ fn write_plots(
     let plot_err = |e: crate::plot::PlotError| Failure::BadInput(e.to_string());
     let mut written = Vec::new();
     let ts = rep.sample_time_s;
-    let gyro = &s.sensors.gyro;
     for a in &rep.axes {
         for l in &a.loops {
             let pick = |b: &[[f64; 3]], k: usize| -> Vec<(f64, f64)> {
@@ -449,7 +448,40 @@ fn write_plots(
             render_panels(&path, (900, 420), &[&m, &p]).map_err(plot_err)?;
             written.push(path.display().to_string());
         }
-        // Fig. 6 map on the loop that (14) models.
+    }
+    written.extend(
+        fig6_maps(s, rep, dir, &opts.plot_format, opts)?
+            .into_iter()
+            .map(|m| m.path),
+    );
+    Ok(written)
+}
+
+/// One Fig. 6 map file.
+pub(crate) struct Fig6Map {
+    /// The axis it belongs to.
+    pub axis: String,
+    /// Where it was written.
+    pub path: String,
+    /// Whether it is the map of the sampled loop (numeric boundary) rather than (14).
+    pub sampled: bool,
+}
+
+/// The Fig. 6 phase-margin map of each axis, on the loop that (14) models
+/// (`outer_eq14_model` for the cascade, `friction_comp` for the single loop), as
+/// `dir/fig6-map-AXIS.EXT`, and the same map for the loop sampled at the
+/// controller rate with its numeric boundary as `dir/fig6-map-sampled-AXIS.EXT`;
+/// returns each map written. `azel design --plot` and the scenario reports
+/// (`azel run`, `azel paper`) both draw it here.
+pub(crate) fn fig6_maps(
+    s: &Scenario,
+    rep: &PlatformReport,
+    dir: &Path,
+    ext: &str,
+    opts: &DesignOptions,
+) -> Result<Vec<Fig6Map>, Failure> {
+    let mut written = Vec::new();
+    for a in &rep.axes {
         let Some(l) = a
             .loops
             .iter()
@@ -457,14 +489,22 @@ fn write_plots(
         else {
             continue;
         };
-        let g =
-            eq14_loop_of(a, l, gyro).map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
-        let path = dir.join(format!("fig6-map-{}.{}", a.axis, opts.plot_format));
-        let path_s = dir.join(format!("fig6-map-sampled-{}.{}", a.axis, opts.plot_format));
-        write_map(&g, l, a.axis, &path, &path_s, opts, ts)
+        let g = eq14_loop_of(a, l, &s.sensors.gyro)
+            .map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
+        let path = dir.join(format!("fig6-map-{}.{ext}", a.axis));
+        let path_s = dir.join(format!("fig6-map-sampled-{}.{ext}", a.axis));
+        write_map(&g, l, a.axis, &path, &path_s, opts, rep.sample_time_s)
             .map_err(|m| Failure::BadInput(format!("{}: {m}", s.name)))?;
-        written.push(path.display().to_string());
-        written.push(path_s.display().to_string());
+        written.push(Fig6Map {
+            axis: a.axis.to_string(),
+            path: path.display().to_string(),
+            sampled: false,
+        });
+        written.push(Fig6Map {
+            axis: a.axis.to_string(),
+            path: path_s.display().to_string(),
+            sampled: true,
+        });
     }
     Ok(written)
 }

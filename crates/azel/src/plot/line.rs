@@ -20,6 +20,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Colour; `None` takes the next of [`palette`].
     pub color: Option<RGBColor>,
+    /// Line width in pixels (default 2). Use 1 for dense, jagged traces: the
+    /// bitmap backend joins wide lines with mitres, which spike at sharp turns.
+    pub width: u32,
 }
 
 impl Series {
@@ -29,6 +32,7 @@ impl Series {
             name: name.into(),
             points,
             color: None,
+            width: 2,
         }
     }
 }
@@ -40,6 +44,34 @@ pub struct HLine {
     pub label: String,
     /// Height, in the y axis's unit.
     pub y: f64,
+}
+
+/// Where the legend box sits inside the plot area (pick the emptiest corner).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Top left.
+    UpperLeft,
+    /// Top right.
+    UpperRight,
+    /// Right edge, vertically centred (the default).
+    #[default]
+    MiddleRight,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
+impl Legend {
+    fn position(self) -> SeriesLabelPosition {
+        match self {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+        }
+    }
 }
 
 /// A line chart. Axis labels should carry units, e.g. `"frequency (rad/s)"`.
@@ -59,6 +91,8 @@ pub struct LineChart {
     pub hlines: Vec<HLine>,
     /// Size in pixels of a single chart (`render`); panels share the width.
     pub size: (u32, u32),
+    /// Legend placement.
+    pub legend: Legend,
 }
 
 impl LineChart {
@@ -76,6 +110,7 @@ impl LineChart {
             series: Vec::new(),
             hlines: Vec::new(),
             size: (900, 450),
+            legend: Legend::default(),
         }
     }
 
@@ -157,6 +192,7 @@ impl LineChart {
                     .map_err(e)?;
                 for (i, s) in self.series.iter().enumerate() {
                     let c = s.color.unwrap_or_else(|| palette(i));
+                    let w = s.width.max(1);
                     // Split at non-finite points so gaps stay gaps.
                     let mut segs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
                     for &(x, y) in &s.points {
@@ -169,11 +205,14 @@ impl LineChart {
                     let mut first = true;
                     for seg in segs.into_iter().filter(|s| !s.is_empty()) {
                         let a = $chart
-                            .draw_series(LineSeries::new(seg, c.stroke_width(2)))
+                            .draw_series(LineSeries::new(seg, c.stroke_width(w)))
                             .map_err(e)?;
                         if first {
                             a.label(s.name.clone()).legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                                PathElement::new(
+                                    vec![(x, y), (x + 20, y)],
+                                    c.stroke_width(w.max(2)),
+                                )
                             });
                             first = false;
                         }
@@ -194,6 +233,7 @@ impl LineChart {
                 }
                 $chart
                     .configure_series_labels()
+                    .position(self.legend.position())
                     .label_font((FONT, 13))
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
