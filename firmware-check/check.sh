@@ -11,7 +11,7 @@ if ! rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf
     }
 fi
 cargo build --release
-elf=target/thumbv7em-none-eabihf/release/azel-firmware-check
+elf="${CARGO_TARGET_DIR:-target}/thumbv7em-none-eabihf/release/azel-firmware-check"
 if nm -C "$elf" | grep -E 'core::fmt|panic_fmt'; then
     echo "FAIL: panic formatting linked into $elf" >&2
     exit 1

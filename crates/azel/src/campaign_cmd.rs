@@ -152,6 +152,8 @@ pub(crate) fn campaign(args: CampaignArgs) -> Result<Status, Failure> {
     bar.finish_and_clear();
     let elapsed = start.elapsed().as_secs_f64();
     let s = summary::write(&c, &report.records, &out).map_err(bad)?;
+    crate::campaign_report::write(&out, &c, &s)
+        .map_err(|e| bad(format!("{}: cannot write the report: {e}", out.display())))?;
     print!("{}", summary::report_md(&s));
     println!(
         "\n{} runs now ({} already done) in {elapsed:.1} s: {:.2} runs/s ({} simulations per run)",
@@ -161,7 +163,7 @@ pub(crate) fn campaign(args: CampaignArgs) -> Result<Status, Failure> {
         c.controllers.len()
     );
     println!(
-        "wrote {}/runs.jsonl, summary.json, report.md",
+        "wrote {}/runs.jsonl, summary.json, report.md, report.html",
         out.display()
     );
     Ok(Status::Ok)
@@ -170,6 +172,8 @@ pub(crate) fn campaign(args: CampaignArgs) -> Result<Status, Failure> {
 fn merge(dirs: &[PathBuf], out: &Path) -> Result<Status, Failure> {
     let (c, records) = run::merge(dirs, out).map_err(bad)?;
     let s = summary::write(&c, &records, out).map_err(bad)?;
+    crate::campaign_report::write(out, &c, &s)
+        .map_err(|e| bad(format!("{}: cannot write the report: {e}", out.display())))?;
     print!("{}", summary::report_md(&s));
     println!(
         "merged {} folders ({} runs) into {}",

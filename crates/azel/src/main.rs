@@ -14,6 +14,7 @@
 //! | 3 | the simulation diverged |
 
 mod campaign_cmd;
+mod campaign_report;
 mod commands;
 mod design_cmd;
 mod figures;

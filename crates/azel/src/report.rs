@@ -45,7 +45,7 @@ figure{margin:1.2em 0}figure svg{max-width:100%;height:auto;border:1px solid #ee
 figcaption{font-size:.92em;color:#444}pre{background:#f7f7f7;padding:.6em;overflow:auto;\
 font-size:.85em}details{margin:.6em 0}code{font-size:.92em}";
 
-fn head(title: &str) -> String {
+pub(crate) fn head(title: &str) -> String {
     format!(
         "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n\
          <meta charset=\"utf-8\"/>\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
@@ -54,7 +54,7 @@ fn head(title: &str) -> String {
     )
 }
 
-fn verdict(pass: bool) -> &'static str {
+pub(crate) fn verdict(pass: bool) -> &'static str {
     if pass {
         "<span class=\"pass\">pass</span>"
     } else {
@@ -62,7 +62,7 @@ fn verdict(pass: bool) -> &'static str {
     }
 }
 
-fn num(v: f64) -> String {
+pub(crate) fn num(v: f64) -> String {
     if !v.is_finite() {
         return format!("{v}");
     }

@@ -332,9 +332,22 @@ fn campaign_runs_shards_merges_and_resumes() {
         "runs.jsonl",
         "summary.json",
         "report.md",
+        "report.html",
+        "pointing-histogram.svg",
         "worst-cascade.toml",
     ] {
         assert!(d.path().join("all").join(f).is_file(), "{f}");
+    }
+    // The HTML report is well-formed XML, names both controllers, fetches nothing.
+    let html = std::fs::read_to_string(d.path().join("all/report.html")).unwrap();
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    roxmltree::Document::parse_with_options(&html, opts).expect("report.html is well-formed");
+    assert!(html.contains("cascade") && html.contains("friction-compensation"));
+    for bad in ["<script", "<link", "src=\"http", "href=\"http"] {
+        assert!(!html.contains(bad), "report.html has {bad}");
     }
     // The worst run re-runs alone with `azel run`.
     d.azel(&["run", "all/worst-cascade.toml", "--out", "worst"])
