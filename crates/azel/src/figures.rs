@@ -165,14 +165,8 @@ fn position_figures(
 ) -> Result<Vec<Figure>, PlotError> {
     let tr = &out.trace;
     let t = col(tr, "t_s")?;
-    let limit = s
-        .control
-        .as_ref()
-        .map_or(0.2, |c| c.specs.position_precision_mrad);
-    let window = s
-        .control
-        .as_ref()
-        .map_or(2.0, |c| c.specs.precision_window_s);
+    let specs = s.control.as_ref().map(|c| c.specs).unwrap_or_default();
+    let (limit, window) = (specs.position_precision_mrad, specs.precision_window_s);
     let t_end = t.last().copied().unwrap_or(0.0);
     let mut figs = Vec::new();
 
@@ -350,7 +344,9 @@ fn inertial_figures(
     let limit = s
         .control
         .as_ref()
-        .map_or(0.5, |c| c.specs.inertial_pointing_mrad);
+        .map(|c| c.specs)
+        .unwrap_or_default()
+        .inertial_pointing_mrad;
     let mut figs = Vec::new();
 
     // One panel per axis: their rates differ by a factor of a few.

@@ -349,7 +349,9 @@ pub(crate) fn paper(out: Option<&Path>, force: bool) -> Result<Status, Failure> 
             .scenario
             .control
             .as_ref()
-            .map_or(0.5, |c| c.specs.inertial_pointing_mrad);
+            .map(|c| c.specs)
+            .unwrap_or_default()
+            .inertial_pointing_mrad;
         let f = figures::comparison_figure(
             [
                 ("cascade (fig10-inertial-lugre)", &done[a].out),
