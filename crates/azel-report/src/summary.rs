@@ -155,6 +155,7 @@ mod tests {
                 code: "unstable-loop".into(),
                 message: "azimuth cascade_as_built: unstable".into(),
             }],
+            segments: Vec::new(),
             wall_time_s: 0.01,
         }
     }

@@ -63,6 +63,10 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Figs. 10-11 LuGre case with a consumer MEMS gyro (ICM-20602 class): noise, bias drift, 1 % scale"
     ),
     builtin!(
+        "slew-then-stabilize",
+        "Mission: position-mode slew to (0.1, -0.05) rad, then inertial stabilization under base motion (15)"
+    ),
+    builtin!(
         "paper" / "fig8-position-steps",
         "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
     ),

@@ -16,12 +16,29 @@
 //! initial_rad = 0.0
 //! final_rad = 0.1
 //! time_s = 0.1
+//!
+//! [[control.segments]]           # optional mission profile: mode and setpoints from start_s on
+//! name = "slew"                  #   (profile times relative to start_s; the first starts at 0)
+//! start_s = 0.0
+//! mode = "position"
+//! [control.segments.position.azimuth]
+//! kind = "constant"
+//! angle_rad = 0.2
+//! [[control.segments]]
+//! name = "stabilize"
+//! start_s = 3.0
+//! mode = "inertial"
+//! [control.segments.specs]       # settling_s after start_s, then the segment's limits
+//! settling_s = 1.0
+//! inertial_pointing_mrad = 0.5
 //! ```
 
 use azel_control::PlatformConfig;
 use serde::{Deserialize, Serialize};
 
-pub use azel_sim::setup::{ControlMode, PositionSetpoints, RateSetpoints, SpecLimits};
+pub use azel_sim::setup::{
+    ControlMode, PositionSetpoints, RateSetpoints, Segment, SegmentSpecs, SpecLimits,
+};
 
 /// The law used in inertial mode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -73,4 +90,9 @@ pub struct ControlConfig {
     /// Spec limits.
     #[serde(default)]
     pub specs: SpecLimits,
+    /// A mission profile (`[[control.segments]]`): the mode and setpoints switch
+    /// at each segment's start, bumplessly; metrics and specs per segment. When
+    /// present, `mode`, `position` and `inertial` above are not used.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<Segment>,
 }

@@ -193,6 +193,7 @@ pub fn resolve_with_design(
         position: control.position.clone(),
         inertial: control.inertial.clone(),
         specs: control.specs,
+        segments: named_segments(&control.segments),
     })));
     Ok(Resolved {
         scenario: scenario.clone(),
@@ -201,6 +202,21 @@ pub fn resolve_with_design(
         analysis,
         warnings,
     })
+}
+
+/// The segments with every name given: an unnamed segment `i` is `segment-{i+1}`.
+fn named_segments(segments: &[azel_sim::setup::Segment]) -> Vec<azel_sim::setup::Segment> {
+    segments
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let mut s = s.clone();
+            if s.name.is_empty() {
+                s.name = format!("segment-{}", i + 1);
+            }
+            s
+        })
+        .collect()
 }
 
 /// The controller timing of the run — the design's sampled models use it as the

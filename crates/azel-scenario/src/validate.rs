@@ -216,6 +216,7 @@ impl Scenario {
         if let Some(rms) = sp.inertial_pointing_rms_mrad {
             limit("control.specs.inertial_pointing_rms_mrad", rms)?;
         }
+        self.validate_segments(c, &limit)?;
         // The targets (the run's timing is checked with the simulation settings).
         if let Err(e) = c.targets.validate() {
             return Err(match e {
@@ -242,6 +243,101 @@ impl Scenario {
             (DesignChoice::Explicit, Some(g)) => self.validate_gains(c, g),
             (DesignChoice::Paper, None) => Ok(()),
         }
+    }
+
+    /// The mission profile `[[control.segments]]`: the first starts at 0, starts
+    /// strictly increasing and inside the run, each segment's setpoints as the
+    /// run's, its settling shorter than the segment, its limits as the run's.
+    fn validate_segments(
+        &self,
+        c: &ControlConfig,
+        limit: &dyn Fn(&str, f64) -> Result<(), FieldError>,
+    ) -> Result<(), FieldError> {
+        let max_rate = self.simulation.max_rate_rad_s;
+        for (i, seg) in c.segments.iter().enumerate() {
+            let at = |field: &str| format!("control.segments[{i}].{field}");
+            let start = seg.start_s;
+            if i == 0 && start != 0.0 {
+                return Err(FieldError::new(
+                    at("start_s"),
+                    start,
+                    "0 for the first segment (the mission starts with the run)",
+                ));
+            }
+            if i > 0 {
+                let previous = c.segments[i - 1].start_s;
+                if !(start.is_finite() && start > previous) {
+                    return Err(FieldError::new(
+                        at("start_s"),
+                        start,
+                        format!(
+                            "a start after the previous segment's ({previous} s): segments \
+                             follow each other in time and may not overlap"
+                        ),
+                    ));
+                }
+            }
+            if !(start.is_finite() && start < self.duration_s) {
+                return Err(FieldError::new(
+                    at("start_s"),
+                    start,
+                    format!("a time in [0, duration_s = {} s)", self.duration_s),
+                ));
+            }
+            if seg.name.len() > 64 || seg.name.chars().any(|ch| ch.is_control() || ch == '/') {
+                return Err(FieldError::new(
+                    at("name"),
+                    format!("{:?}", seg.name),
+                    "at most 64 characters, no '/' or control characters",
+                ));
+            }
+            if let Some(j) = c.segments[..i]
+                .iter()
+                .position(|o| !seg.name.is_empty() && o.name == seg.name)
+            {
+                return Err(FieldError::new(
+                    at("name"),
+                    format!("{:?}", seg.name),
+                    format!("a name no other segment has (segment {j} has it)"),
+                ));
+            }
+            for (axis, p) in [
+                ("azimuth", &seg.position.azimuth),
+                ("elevation", &seg.position.elevation),
+            ] {
+                p.validate(RADIANS, MAX_ANGLE_RAD, "rad")
+                    .map_err(|e| FieldError::from_param(&at(&format!("position.{axis}")), e))?;
+            }
+            for (axis, p) in [
+                ("azimuth", &seg.inertial.azimuth),
+                ("elevation", &seg.inertial.elevation),
+            ] {
+                p.validate(RAD_PER_S, max_rate, "rad/s")
+                    .map_err(|e| FieldError::from_param(&at(&format!("inertial.{axis}")), e))?;
+            }
+            let length = c.segments.get(i + 1).map_or(self.duration_s, |n| n.start_s) - start;
+            let settling = seg.specs.settling_s;
+            if !(settling.is_finite() && (0.0..length).contains(&settling)) {
+                return Err(FieldError::new(
+                    at("specs.settling_s"),
+                    settling,
+                    format!("a time in [0, {length} s): the segment's length"),
+                ));
+            }
+            for (field, v) in [
+                ("position_precision_mrad", seg.specs.position_precision_mrad),
+                ("inertial_pointing_mrad", seg.specs.inertial_pointing_mrad),
+                (
+                    "inertial_pointing_rms_mrad",
+                    seg.specs.inertial_pointing_rms_mrad,
+                ),
+            ] {
+                if let Some(v) = v {
+                    limit(&at(&format!("specs.{field}")), v)?;
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Explicit gains, checked as the controller's constructor checks them, at the

@@ -1,11 +1,18 @@
 //! The controller in the loop: `azel-control`'s [`PlatformController`] (f64) as the
 //! command source of the sample loop, fed the sampled sensors and the setpoints.
+//!
+//! A mission profile (`ClosedLoopSpec::segments`) switches the mode and the
+//! setpoints at each segment's start; its profiles are evaluated at the time since
+//! that start. The one controller runs through every segment, so its mode switch
+//! is the bumpless transfer of `PlatformController` (the new mode's axes start from
+//! the previous command). Finding the active segment is a binary search over the
+//! start times: no allocation in the sample loop.
 
 use azel_control::{PlatformController, Setpoint};
 
 use crate::SimError;
 use crate::command::{CommandSource, Measurements};
-use crate::setup::{ClosedLoopSpec, ControlMode, PositionSetpoints, RateSetpoints};
+use crate::setup::{ClosedLoopSpec, ControlMode, PositionSetpoints, RateSetpoints, Segment};
 
 /// The platform controller with its setpoint schedule.
 #[derive(Debug, Clone)]
@@ -14,6 +21,7 @@ pub struct ClosedLoop {
     mode: ControlMode,
     position: PositionSetpoints,
     inertial: RateSetpoints,
+    segments: Vec<Segment>,
 }
 
 impl ClosedLoop {
@@ -42,7 +50,36 @@ impl ClosedLoop {
             mode: spec.mode,
             position: spec.position.clone(),
             inertial: spec.inertial.clone(),
+            segments: spec.segments.clone(),
         })
+    }
+
+    /// The mode and the setpoints at `t_s` (rad in position mode, rad/s in
+    /// inertial mode): the active segment's, at the time since its start, or the
+    /// run's own without segments.
+    #[inline]
+    pub fn mode_and_setpoint(&self, t_s: f64) -> (ControlMode, [f64; 2]) {
+        let (mode, position, inertial, t) = match self.active(t_s) {
+            Some(s) => (s.mode, &s.position, &s.inertial, t_s - s.start_s),
+            None => (self.mode, &self.position, &self.inertial, t_s),
+        };
+        let sp = match mode {
+            ControlMode::Position => [position.azimuth.at(t), position.elevation.at(t)],
+            ControlMode::Inertial => [inertial.azimuth.at(t), inertial.elevation.at(t)],
+        };
+        (mode, sp)
+    }
+
+    #[inline]
+    fn active(&self, t_s: f64) -> Option<&Segment> {
+        if self.segments.is_empty() {
+            return None;
+        }
+        let i = self
+            .segments
+            .partition_point(|s| s.start_s <= t_s)
+            .saturating_sub(1);
+        self.segments.get(i)
     }
 
     /// The controller.
@@ -54,8 +91,8 @@ impl ClosedLoop {
 impl CommandSource for ClosedLoop {
     #[inline]
     fn command(&mut self, t_s: f64, measurements: &Measurements) -> [f64; 2] {
-        let sp = self.setpoint(t_s);
-        let sp = match self.mode {
+        let (mode, sp) = self.mode_and_setpoint(t_s);
+        let sp = match mode {
             ControlMode::Position => Setpoint::Position(sp),
             ControlMode::Inertial => Setpoint::InertialRate(sp),
         };
@@ -63,15 +100,6 @@ impl CommandSource for ClosedLoop {
     }
 
     fn setpoint(&self, t_s: f64) -> [f64; 2] {
-        match self.mode {
-            ControlMode::Position => [
-                self.position.azimuth.at(t_s),
-                self.position.elevation.at(t_s),
-            ],
-            ControlMode::Inertial => [
-                self.inertial.azimuth.at(t_s),
-                self.inertial.elevation.at(t_s),
-            ],
-        }
+        self.mode_and_setpoint(t_s).1
     }
 }

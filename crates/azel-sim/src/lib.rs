@@ -39,6 +39,7 @@ pub mod output;
 pub mod phi;
 pub mod plant_model;
 pub mod run;
+pub mod segments;
 pub mod sensing;
 pub mod setup;
 pub mod summary;

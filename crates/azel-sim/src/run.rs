@@ -226,8 +226,15 @@ pub fn simulate_observed(
     let numerics = it.stats();
     let mut metrics = stats.metrics(&trace, period);
     let mut specs = Vec::new();
+    let mut segments = Vec::new();
     if let Some(control) = closed {
-        metrics::closed_loop(&trace, &stats, control, &mut metrics, &mut specs);
+        if control.segments.is_empty() {
+            metrics::closed_loop(&trace, &stats, control, &mut metrics, &mut specs);
+        } else {
+            // A mission profile: verdicts per segment (one mode's whole-run
+            // metrics would judge the slew by the stabilization's spec).
+            (segments, specs) = crate::segments::evaluate(&trace, control, spec.duration_s, period);
+        }
     }
     let pass = specs.iter().all(|s: &crate::SpecVerdict| s.pass);
     let summary = Summary {
@@ -244,6 +251,7 @@ pub fn simulate_observed(
         pass,
         numerics,
         warnings: Vec::new(),
+        segments,
         wall_time_s: start.elapsed().as_secs_f64(),
     };
     Ok(RunOutput { trace, summary })

@@ -54,6 +54,82 @@ pub struct ClosedLoopSpec {
     pub inertial: RateSetpoints,
     /// Spec limits.
     pub specs: SpecLimits,
+    /// The mission profile (`[[control.segments]]`): empty for a run that holds
+    /// `mode` with `position`/`inertial` from start to end; otherwise the segments,
+    /// the first starting at 0, each holding until the next one's start, and `mode`,
+    /// `position` and `inertial` unused.
+    pub segments: Vec<Segment>,
+}
+
+impl ClosedLoopSpec {
+    /// The index of the segment active at `t_s` (the last one starting at or
+    /// before it; 0 before the first), or `None` for a run without segments.
+    #[inline]
+    pub fn segment_at(&self, t_s: f64) -> Option<usize> {
+        if self.segments.is_empty() {
+            return None;
+        }
+        Some(
+            self.segments
+                .partition_point(|s| s.start_s <= t_s)
+                .saturating_sub(1),
+        )
+    }
+
+    /// The end of segment `i`: the next one's start, or `duration_s` for the last.
+    pub fn segment_end_s(&self, i: usize, duration_s: f64) -> f64 {
+        self.segments.get(i + 1).map_or(duration_s, |s| s.start_s)
+    }
+}
+
+/// One segment of a mission profile (`[[control.segments]]`): from `start_s`
+/// until the next segment starts, the controller runs `mode` with this segment's
+/// setpoints, whose profile times count from `start_s` (a step at `time_s = 0.5`
+/// steps half a second into the segment).
+///
+/// The mode switch at `start_s` is bumpless: the controller keeps its state and
+/// `azel_control::PlatformController` re-initialises the axes of the new mode from
+/// the previous command (the command does not jump; `SegmentSummary::command_jump_v`
+/// measures it). The design of every mode is resolved once, before the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Segment {
+    /// A short name for the summary and the report (default `segment-N`, N from 1).
+    #[serde(default)]
+    pub name: String,
+    /// Start time, s: 0 for the first segment, strictly increasing, inside the run.
+    pub start_s: f64,
+    /// Operating mode of the segment.
+    pub mode: ControlMode,
+    /// Position setpoints (mode = position), times relative to `start_s`.
+    #[serde(default)]
+    pub position: PositionSetpoints,
+    /// Inertial-rate setpoints (mode = inertial), times relative to `start_s`.
+    #[serde(default)]
+    pub inertial: RateSetpoints,
+    /// The segment's own spec limits and settling time.
+    #[serde(default)]
+    pub specs: SegmentSpecs,
+}
+
+/// Spec limits of one segment. A limit left out takes the run's
+/// (`control.specs`) for the segment's mode; an RMS limit applies only when set.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct SegmentSpecs {
+    /// Time after the segment's start before its metrics count, s (the transient
+    /// of the mode switch and of the segment's first move); default 0.
+    pub settling_s: f64,
+    /// Largest |position error| after settling, mrad (position segments).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position_precision_mrad: Option<f64>,
+    /// Largest |pointing error| after settling, mrad (inertial segments).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertial_pointing_mrad: Option<f64>,
+    /// RMS pointing error after settling, mrad (inertial segments); no verdict
+    /// when neither this nor `control.specs.inertial_pointing_rms_mrad` is set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertial_pointing_rms_mrad: Option<f64>,
 }
 
 impl RunSpec {

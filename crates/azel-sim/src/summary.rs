@@ -38,6 +38,10 @@ pub struct Summary {
     /// (empty when the design is stable with its margins met).
     #[serde(default)]
     pub warnings: Vec<Warning>,
+    /// Per-segment metrics and verdicts of a mission profile
+    /// (`[[control.segments]]`; absent from the file for a run without segments).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<crate::segments::SegmentSummary>,
     /// Wall time of the simulation, s.
     pub wall_time_s: f64,
 }

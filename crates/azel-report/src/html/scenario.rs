@@ -420,6 +420,7 @@ mod tests {
             pass: true,
             numerics: Default::default(),
             warnings: Vec::new(),
+            segments: Vec::new(),
             wall_time_s: 0.1,
         };
         let page = ScenarioPage {
