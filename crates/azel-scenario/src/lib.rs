@@ -19,6 +19,7 @@ pub mod load;
 pub mod resolve;
 pub mod schema;
 pub mod suggest;
+pub mod sweep;
 pub mod validate;
 
 pub use builtin::{BuiltinScenario, builtin, builtins};

@@ -43,6 +43,7 @@ pub mod segments;
 pub mod sensing;
 pub mod setup;
 pub mod summary;
+pub mod sweep;
 pub mod trace;
 
 pub use error::SimError;
