@@ -11,6 +11,8 @@
 //! | `fig10-inertial-rate.svg` | Fig. 10 | inertial | inertial rate under the base motion (15) |
 //! | `fig11-inertial-position.svg/.png` | Fig. 11 | inertial | inertial position with the ±limit band |
 //! | `comparison-inertial-position.svg/.png` | Sect. 4 | two inertial runs | cascade against friction compensation |
+//! | `mission-angles.svg/.png` | — | mission profile | axis angles and position setpoints, each segment's start marked |
+//! | `mission-pointing.svg/.png` | — | mission profile | inertial position (line of sight), each segment's start marked |
 //!
 //! Units at this edge: angles in mrad and rates in mrad/s (the specs are in mrad),
 //! time in s; each axis label names its unit. Long traces are thinned for drawing
@@ -114,6 +116,9 @@ pub fn scenario_figures(
     let Some(control) = &s.control else {
         return open_loop_figures(out, dir);
     };
+    if !control.segments.is_empty() {
+        return mission_figures(out, dir);
+    }
     match control.mode {
         ControlMode::Position => position_figures(s, out, config, dir),
         ControlMode::Inertial => inertial_figures(s, out, config, dir),
@@ -496,9 +501,105 @@ pub fn comparison_figure(
     )
 }
 
+/// The figures of a mission profile (`[[control.segments]]`): the axis angles
+/// with the position setpoints, and the inertial position, over the whole run,
+/// with a vertical line at each segment's start (`summary.segments`).
+fn mission_figures(out: &RunOutput, dir: &Path) -> Result<Vec<Figure>, ReportError> {
+    let t = col(&out.trace, "t_s")?;
+    let segments = &out.summary.segments;
+    let with_boundaries = |mut c: LineChart| {
+        let (lo, hi) = y_extent(&c.series);
+        let (lo, hi) = if lo <= hi { (lo, hi) } else { (-1.0, 1.0) };
+        for seg in segments.iter().skip(1) {
+            c.series.push(vline(
+                format!("{} ({:?}) from {} s", seg.name, seg.mode, seg.start_s).to_lowercase(),
+                seg.start_s,
+                lo,
+                hi,
+            ));
+        }
+        c
+    };
+    let mut angles = Vec::new();
+    let mut pointing = Vec::new();
+    for (axis, p) in AXES {
+        let mut c = LineChart::new(
+            format!("{axis}: angle relative to the base, segments marked"),
+            "time (s)",
+            "angle (mrad)",
+        );
+        c.series.push(trace_series(
+            format!("{axis} angle"),
+            xy(&t, &col(&out.trace, &format!("{p}_rad"))?, 1e3),
+        ));
+        // The setpoint column is an angle only in position segments.
+        let r = col(&out.trace, &format!("{p}_ref"))?;
+        let mut reference: Vec<(f64, f64)> = Vec::with_capacity(t.len());
+        for (k, &tk) in t.iter().enumerate() {
+            let position = segments
+                .iter()
+                .rev()
+                .find(|s| s.start_s <= tk)
+                .is_some_and(|s| s.mode == ControlMode::Position);
+            reference.push((tk, if position { 1e3 * r[k] } else { f64::NAN }));
+        }
+        c.series
+            .push(trace_series(format!("{axis} position setpoint"), reference));
+        angles.push(with_boundaries(c));
+        let mut c = LineChart::new(
+            format!("{axis}: inertial position, segments marked"),
+            "time (s)",
+            "inertial position (mrad)",
+        );
+        c.series.push(trace_series(
+            format!("{axis} inertial position"),
+            xy(
+                &t,
+                &col(&out.trace, &format!("{p}_inertial_angle_rad"))?,
+                1e3,
+            ),
+        ));
+        pointing.push(with_boundaries(c));
+    }
+    let names: Vec<String> = segments
+        .iter()
+        .map(|s| format!("{} ({:?}, from {} s)", s.name, s.mode, s.start_s).to_lowercase())
+        .collect();
+    let list = names.join(", ");
+    Ok(vec![
+        both_formats(
+            dir,
+            "mission-angles",
+            "Mission: axis angles and position setpoints".into(),
+            format!(
+                "The mission's segments: {list}. The grey vertical lines mark where a \
+                 segment starts and the controller switches its mode (bumplessly: the \
+                 command does not jump). In position segments the angle follows its setpoint."
+            ),
+            |path| Ok(render_panels(path, (900, 360), &[&angles[0], &angles[1]])?),
+        )?,
+        both_formats(
+            dir,
+            "mission-pointing",
+            "Mission: inertial position (the line of sight in space)".into(),
+            "The integral of the inertial rate. In an inertial segment with a zero rate \
+             setpoint the loop holds it still: after the segment's settling time its drift \
+             is the segment's pointing error (the Segments table)."
+                .into(),
+            |path| {
+                Ok(render_panels(
+                    path,
+                    (900, 360),
+                    &[&pointing[0], &pointing[1]],
+                )?)
+            },
+        )?,
+    ])
+}
+
 /// Draws one figure as `STEM.svg` and `STEM.png` in `dir` (`draw` is called once
 /// per file) and describes it for the page.
-fn both_formats(
+pub(crate) fn both_formats(
     dir: &Path,
     stem: &str,
     title: String,

@@ -14,6 +14,7 @@
 //! | [`design`] | the `azel design` text, Bode plots with margins, the Fig. 6 maps |
 //! | [`html`] | the pages, written with `maud` (escaping by construction) |
 //! | [`summary`] | the short text summaries `azel run` and `azel paper` print |
+//! | [`sweep`] | the figure and page of `azel sweep` (measured against modelled response) |
 //!
 //! Units at this edge: angles in mrad and rates in mrad/s in figures and pages
 //! (the specs are in mrad), everything else in SI with prefixes; the data files
@@ -49,6 +50,7 @@ pub mod figures;
 pub mod html;
 pub mod plot;
 pub mod summary;
+pub mod sweep;
 pub mod units;
 
 pub use error::ReportError;

@@ -379,6 +379,14 @@ pub fn run(
             last.frequency_hz
         ));
     }
+    if resolved.scenario.base_motion != azel_plant::BaseMotion::None {
+        notes.push(
+            "the base moves (base_motion): the loop's response to it is in the output too, \
+             uncorrelated with the injection (it lowers the coherence); set base_motion kind = \"none\" \
+             for a bench measurement"
+                .to_string(),
+        );
+    }
     if m.saturated_samples > 0 {
         notes.push(format!(
             "the {} amplifier saturated at {} samples: lower --amplitude",

@@ -41,6 +41,7 @@ mod limits;
 mod out_dir;
 mod paper_cmd;
 mod progress;
+mod sweep_cmd;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -131,6 +132,9 @@ enum Command {
     },
     /// Run a Monte Carlo robustness campaign, or merge shard folders (`azel campaign merge`).
     Campaign(campaign_cmd::CampaignArgs),
+    /// Measure a loop's frequency response in the simulation (a random-phase multisine
+    /// at its reference, H1 with coherence) and hold it against the design's model.
+    Sweep(sweep_cmd::SweepArgs),
     /// Write an identification experiment for the rig (CSV) and its rehearsal scenario.
     Experiment(identify_cmd::ExperimentArgs),
     /// Identify inertia and friction from logs: a `[plant]` fragment, JSON, fit quality.
@@ -313,6 +317,7 @@ fn dispatch(cli: Cli) -> Result<Status, Failure> {
             },
         ),
         Some(Command::Campaign(args)) => campaign_cmd::campaign(args),
+        Some(Command::Sweep(args)) => sweep_cmd::sweep(&args),
         Some(Command::Experiment(args)) => identify_cmd::experiment(args),
         Some(Command::Identify(args)) => identify_cmd::identify(args),
         Some(Command::Scenarios { action: None }) => commands::list(),

@@ -278,6 +278,10 @@ pub fn render(dir: &Path, page: &ScenarioPage) -> Result<String, ReportError> {
             p { "A spec passes when its value is at most its limit." }
             (spec_table(&[sum], false))
         }
+        @if !sum.segments.is_empty() {
+            h2 { "Segments" }
+            (segments_table(sum))
+        }
         h2 { "Figures" }
         @for f in &figures { (f) }
         h2 { "Metrics" }
@@ -306,6 +310,43 @@ pub fn render(dir: &Path, page: &ScenarioPage) -> Result<String, ReportError> {
         }
     };
     Ok(super::page(&format!("azel: {}", s.name), body))
+}
+
+/// The mission profile's segments: each axis's peak and RMS error after the
+/// segment's settling, the command jump at its start, its verdicts.
+fn segments_table(sum: &crate::sc::Summary) -> Markup {
+    html! {
+        p { "Each segment runs its mode from its start to the next one's. Its metrics count \
+             after its own settling time: in position segments the error is the setpoint \
+             minus the axis angle; in inertial segments it is the line of sight's drift in \
+             space from where the loop held it at the end of the settling time (minus the \
+             commanded rate's integral). The command jump is the change of the command at \
+             the segment's first sample: a bumpless switch keeps it at the size of one \
+             sample's ordinary change." }
+        div.wide { table {
+            tr {
+                th { "segment" } th { "mode" } th { "from (s)" } th { "to (s)" }
+                th { "settling (s)" } th { "axis" } th { "peak error (mrad)" }
+                th { "RMS error (mrad)" } th { "command jump (V)" } th { "verdict" }
+            }
+            @for seg in &sum.segments {
+                @for a in &seg.axes {
+                    tr {
+                        td { (seg.name) }
+                        td { (format!("{:?}", seg.mode).to_lowercase()) }
+                        td.num { (crate::units::sig(seg.start_s, 4)) }
+                        td.num { (crate::units::sig(seg.end_s, 4)) }
+                        td.num { (crate::units::sig(seg.settling_s, 4)) }
+                        td { (a.axis) }
+                        td.num { (crate::units::sig(a.peak_error_mrad, 4)) }
+                        td.num { (crate::units::sig(a.rms_error_mrad, 4)) }
+                        td.num { @if a.command_jump_v.is_finite() { (crate::units::sig(a.command_jump_v, 3)) } @else { "—" } }
+                        td { (super::verdict(seg.specs.iter().filter(|v| v.axis == a.axis).all(|v| v.pass))) }
+                    }
+                }
+            }
+        } }
+    }
 }
 
 /// Writes `dir/report.html`.
