@@ -253,7 +253,7 @@ impl Scenario {
         c: &ControlConfig,
         limit: &dyn Fn(&str, f64) -> Result<(), FieldError>,
     ) -> Result<(), FieldError> {
-        let max_rate = self.simulation.max_rate_rad_s;
+        // The timeline first (a segment's length depends on the next one's start).
         for (i, seg) in c.segments.iter().enumerate() {
             let at = |field: &str| format!("control.segments[{i}].{field}");
             let start = seg.start_s;
@@ -284,6 +284,11 @@ impl Scenario {
                     format!("a time in [0, duration_s = {} s)", self.duration_s),
                 ));
             }
+        }
+        let max_rate = self.simulation.max_rate_rad_s;
+        for (i, seg) in c.segments.iter().enumerate() {
+            let at = |field: &str| format!("control.segments[{i}].{field}");
+            let start = seg.start_s;
             if seg.name.len() > 64 || seg.name.chars().any(|ch| ch.is_control() || ch == '/') {
                 return Err(FieldError::new(
                     at("name"),
