@@ -31,7 +31,15 @@ fn sweep_json_matches_the_model_and_out_writes_marked_files_that_parse() {
     let d = Dir::new();
     d.write("linear.toml", LINEAR);
     let mut args = vec![
-        "sweep", "linear.toml", "--loop", "rate", "--axis", "elevation", "--json", "--out", "sw",
+        "sweep",
+        "linear.toml",
+        "--loop",
+        "rate",
+        "--axis",
+        "elevation",
+        "--json",
+        "--out",
+        "sw",
     ];
     args.extend(QUICK);
     let r = d.azel(&args);
@@ -108,18 +116,29 @@ fn sweep_with_friction_says_where_the_coherence_is_low() {
         "{}",
         r.stdout
     );
-    assert!(r.stdout.contains("  low"), "low points are marked: {}", r.stdout);
+    assert!(
+        r.stdout.contains("  low"),
+        "low points are marked: {}",
+        r.stdout
+    );
 }
 
 #[test]
 fn sweep_bad_input_exits_2_naming_the_allowed_values() {
     let d = Dir::new();
     d.write("linear.toml", LINEAR);
-    d.azel(&["sweep", "linear.toml", "--loop", "speed", "--axis", "azimuth"])
-        .code(2)
-        .stderr_has("rate")
-        .stderr_has("stabilization")
-        .stderr_has("position");
+    d.azel(&[
+        "sweep",
+        "linear.toml",
+        "--loop",
+        "speed",
+        "--axis",
+        "azimuth",
+    ])
+    .code(2)
+    .stderr_has("rate")
+    .stderr_has("stabilization")
+    .stderr_has("position");
     d.azel(&["sweep", "linear.toml", "--loop", "rate", "--axis", "roll"])
         .code(2)
         .stderr_has("azimuth")
@@ -137,14 +156,28 @@ fn sweep_bad_input_exits_2_naming_the_allowed_values() {
     .stderr_has("--amplitude")
     .stderr_has("(0, 10]");
     d.azel(&[
-        "sweep", "linear.toml", "--loop", "rate", "--axis", "azimuth", "--max-hz", "600",
+        "sweep",
+        "linear.toml",
+        "--loop",
+        "rate",
+        "--axis",
+        "azimuth",
+        "--max-hz",
+        "600",
     ])
     .code(2)
     .stderr_has("--max-hz")
     .stderr_has("Nyquist");
-    d.azel(&["sweep", "open-loop-static", "--loop", "rate", "--axis", "azimuth"])
-        .code(2)
-        .stderr_has("open-loop");
+    d.azel(&[
+        "sweep",
+        "open-loop-static",
+        "--loop",
+        "rate",
+        "--axis",
+        "azimuth",
+    ])
+    .code(2)
+    .stderr_has("open-loop");
     d.azel(&[
         "sweep",
         "comparison-friction-comp-lugre",
@@ -158,9 +191,7 @@ fn sweep_bad_input_exits_2_naming_the_allowed_values() {
 }
 
 fn mission(segments: &str) -> String {
-    format!(
-        "name = \"m\"\nduration_s = 4.0\n[control]\ndesign = \"paper\"\n{segments}"
-    )
+    format!("name = \"m\"\nduration_s = 4.0\n[control]\ndesign = \"paper\"\n{segments}")
 }
 
 #[test]
@@ -223,11 +254,18 @@ fn a_mission_run_reports_its_segments_and_marks_them_on_the_page() {
     assert_eq!(segs[1]["start_s"], 2.0);
     assert_eq!(segs[0]["end_s"], 2.0);
     let page = std::fs::read_to_string(d.path().join("o/report.html")).unwrap();
-    assert!(page.contains("Segments") && page.contains("stab"), "segment table");
+    assert!(
+        page.contains("Segments") && page.contains("stab"),
+        "segment table"
+    );
     let svg = std::fs::read_to_string(d.path().join("o/mission-angles.svg")).unwrap();
-    assert!(svg.contains("stab (inertial) from 2 s"), "the boundary is marked");
+    assert!(
+        svg.contains("stab (inertial) from 2 s"),
+        "the boundary is marked"
+    );
     // A run without segments has no segments field (unchanged summary).
-    d.azel(&["run", "fig8-position-steps", "--out", "p"]).code(0);
+    d.azel(&["run", "fig8-position-steps", "--out", "p"])
+        .code(0);
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.path().join("p/summary.json")).unwrap())
             .unwrap();
