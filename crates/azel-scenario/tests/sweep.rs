@@ -17,7 +17,7 @@
 
 use azel_control::{InertialLaw, KiSchedule};
 use azel_plant::FrictionModel;
-use azel_scenario::sweep::{SweepReport, TRUSTED_COHERENCE, run};
+use azel_scenario::sweep::{SweepReport, run};
 use azel_scenario::{Resolved, builtin, resolve};
 use azel_sim::setup::Commands;
 use azel_sim::sweep::{SweepLoop, SweepSettings};

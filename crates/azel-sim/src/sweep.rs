@@ -369,7 +369,7 @@ pub struct SweepMeasurement {
 
 enum Law {
     /// The inner PIs of both axes.
-    Rate([PidController<f64>; 2]),
+    Rate(Box<[PidController<f64>; 2]>),
     /// The platform controller.
     Platform(Box<PlatformController<f64>>),
 }
@@ -500,7 +500,7 @@ pub fn sweep(spec: &RunSpec, settings: &SweepSettings) -> Result<SweepMeasuremen
     let total = schedule.samples();
     let signal: Vec<f64> = (0..total).map(|k| ms.value(k / block, k % block)).collect();
     let law = match settings.loop_kind {
-        SweepLoop::Rate => Law::Rate([inner_pi(control, 0)?, inner_pi(control, 1)?]),
+        SweepLoop::Rate => Law::Rate(Box::new([inner_pi(control, 0)?, inner_pi(control, 1)?])),
         _ => Law::Platform(Box::new(
             *crate::closed_loop::ClosedLoop::new(control)?.controller(),
         )),
