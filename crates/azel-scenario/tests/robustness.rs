@@ -60,6 +60,7 @@ fn bases() -> &'static [Base] {
             .map(|(b, text)| {
                 let mut table: toml::Table = toml::from_str(&text).expect("built-ins parse");
                 table.insert("duration_s".into(), toml::Value::Float(DURATION_S));
+                spread_segments(&mut table);
                 let text = toml::to_string(&table).expect("serializes");
                 let scenario = load_str(&text, b.name).expect("built-ins load");
                 let design = scenario
@@ -76,6 +77,29 @@ fn bases() -> &'static [Base] {
             })
             .collect()
     })
+}
+
+/// A mission's segments must start inside the run and settle inside their
+/// segment: spread them evenly over the shortened run, without settling time.
+fn spread_segments(table: &mut toml::Table) {
+    let segments = table
+        .get_mut("control")
+        .and_then(|c| c.get_mut("segments"))
+        .and_then(|s| s.as_array_mut());
+    if let Some(segments) = segments {
+        let n = segments.len() as f64;
+        for (i, seg) in segments.iter_mut().enumerate() {
+            if let Some(t) = seg.as_table_mut() {
+                t.insert(
+                    "start_s".into(),
+                    toml::Value::Float(DURATION_S * i as f64 / n),
+                );
+                if let Some(specs) = t.get_mut("specs").and_then(|v| v.as_table_mut()) {
+                    specs.remove("settling_s");
+                }
+            }
+        }
+    }
 }
 
 /// The design of `base` when `s` would be designed the same way.
