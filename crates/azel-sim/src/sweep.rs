@@ -106,11 +106,11 @@ impl SweepLoop {
         }
     }
 
-    /// The default RMS of the injection: 0.02 rad/s for the rate loops (a few
-    /// percent of the axis's top speed, well above the speed at which the paper's
-    /// friction sticks the axis for most of a period... and far from saturating
-    /// the amplifier at 1 kHz), 1 mrad for the position loop (above the 0.2 mrad
-    /// precision and inside the fine region's ellipse of the paper's design).
+    /// The default RMS of the injection: 0.02 rad/s for the rate loops (on the
+    /// paper's static friction the elevation rate loop then keeps a mean coherence
+    /// of 0.996, against 0.80 at 0.003 rad/s, where the axis sticks; and the
+    /// amplifier stays far from its limit), 1 mrad for the position loop (five
+    /// times the 0.2 mrad precision, inside the paper design's 3.1 mrad ellipse).
     pub fn default_amplitude(self) -> f64 {
         match self {
             SweepLoop::Rate | SweepLoop::Stabilization => 0.02,
