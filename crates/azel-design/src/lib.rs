@@ -68,6 +68,7 @@ pub mod hunting;
 pub mod loops;
 pub mod map;
 pub mod margins;
+pub mod noise;
 pub mod paper;
 pub mod poly;
 pub mod report;

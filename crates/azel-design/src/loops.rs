@@ -70,15 +70,15 @@ impl SampledClosedLoop {
 
 /// A linear controller of `m` integral states reading the plant states:
 /// `u = F [x_p; x_c] + f r`, `x_c[k+1] = x_c + G [x_p; x_c] + g r`.
-struct Law {
-    u_row: RowDVector<f64>,
-    u_ref: f64,
-    update: DMatrix<f64>,
-    update_ref: DVector<f64>,
+pub(crate) struct Law {
+    pub(crate) u_row: RowDVector<f64>,
+    pub(crate) u_ref: f64,
+    pub(crate) update: DMatrix<f64>,
+    pub(crate) update_ref: DVector<f64>,
 }
 
 /// Closes `law` around the plant `x' = A x + B u` held with `timing`.
-fn close(
+pub(crate) fn close(
     a: DMatrix<f64>,
     b: DVector<f64>,
     output: RowDVector<f64>,
@@ -210,7 +210,7 @@ pub fn rate_pi(
 }
 
 /// `[v, g, gdot]`: the rate plant `v' = -a v + b u` and the gyro (4) on `v`.
-fn rate_and_gyro(a: f64, b: f64, gyro: &GyroParams) -> (DMatrix<f64>, DVector<f64>) {
+pub(crate) fn rate_and_gyro(a: f64, b: f64, gyro: &GyroParams) -> (DMatrix<f64>, DVector<f64>) {
     let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
     (
         DMatrix::from_row_slice(

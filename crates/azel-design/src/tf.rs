@@ -316,7 +316,7 @@ pub struct StateSpace {
 }
 
 /// `C (zI - A)^{-1} B + D` at a complex point (LU solve).
-fn resolvent(
+pub(crate) fn resolvent(
     a: &DMatrix<f64>,
     b: &DVector<f64>,
     c: &RowDVector<f64>,

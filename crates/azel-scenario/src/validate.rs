@@ -216,6 +216,32 @@ impl Scenario {
         if let Some(rms) = sp.inertial_pointing_rms_mrad {
             limit("control.specs.inertial_pointing_rms_mrad", rms)?;
         }
+        if let Some(f_c) = sp.jitter_cutoff_hz {
+            // Above the Welch resolution of the window, below the Nyquist frequency.
+            let nyquist = 0.5 * self.simulation.control_rate_hz;
+            let lowest = 1.0 / (self.duration_s - sp.settling_s);
+            if !(f_c.is_finite() && f_c >= lowest && f_c < nyquist) {
+                return Err(FieldError::new(
+                    "control.specs.jitter_cutoff_hz",
+                    f_c,
+                    format!(
+                        "a frequency in [1/(duration_s - settling_s) = {lowest} Hz, \
+                         control_rate_hz/2 = {nyquist} Hz) (e.g. 1 / exposure time)"
+                    ),
+                ));
+            }
+        }
+        if let Some(jitter) = sp.inertial_pointing_jitter_mrad {
+            limit("control.specs.inertial_pointing_jitter_mrad", jitter)?;
+            if sp.jitter_cutoff_hz.is_none() {
+                return Err(FieldError::new(
+                    "control.specs.inertial_pointing_jitter_mrad",
+                    jitter,
+                    "a jitter limit with control.specs.jitter_cutoff_hz set (the jitter is \
+                     the RMS above that frequency)",
+                ));
+            }
+        }
         // The targets (the run's timing is checked with the simulation settings).
         if let Err(e) = c.targets.validate() {
             return Err(match e {

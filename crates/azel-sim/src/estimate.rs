@@ -12,7 +12,9 @@
 //! flag raises them: a run that would take hours, exhaust memory or fill a disk
 //! is stopped before it starts, with the estimate in the message.
 
+use crate::metrics::PointingSeries;
 use crate::run::TRACE_COLUMNS;
+use crate::setup::ControlMode;
 use crate::{RunSpec, SimError};
 
 /// Bytes per value of `trace.csv`, for the estimate (an upper figure): a
@@ -35,8 +37,12 @@ pub struct Estimate {
     /// Rows of the trace (one per `control_rate_hz / trace_rate_hz` samples, plus
     /// the final state).
     pub trace_rows: u64,
-    /// Memory of the preallocated trace, bytes.
+    /// Memory of the preallocated trace and pointing-error series, bytes.
     pub trace_bytes: u64,
+    /// Samples per axis of the full-rate pointing-error series recorded for the
+    /// jitter metric (`specs.jitter_cutoff_hz` on an inertial run; else 0):
+    /// `2 x 8` bytes each, counted in `trace_bytes`.
+    pub jitter_samples: u64,
     /// Estimated size of `trace.csv`, bytes.
     pub csv_bytes: u64,
 }
@@ -139,11 +145,20 @@ pub fn estimate(spec: &RunSpec) -> Result<Estimate, SimError> {
     let per_row = u64::from(sim.samples_per_trace_row().max(1));
     let trace_rows = (samples / per_row).saturating_add(2);
     let values = trace_rows.saturating_mul(TRACE_COLUMNS.len() as u64);
+    let jitter_samples = match spec.closed_loop() {
+        Some(c) if c.mode == ControlMode::Inertial && c.specs.jitter_cutoff_hz.is_some() => {
+            PointingSeries::capacity_for(samples, sim.control_rate_hz, c.specs.settling_s)
+        }
+        _ => 0,
+    };
     Ok(Estimate {
         samples,
         integration_steps: samples.saturating_mul(u64::from(sim.steps_per_sample())),
         trace_rows,
-        trace_bytes: trace_rows.saturating_mul(TRACE_ROW_BYTES),
+        trace_bytes: trace_rows
+            .saturating_mul(TRACE_ROW_BYTES)
+            .saturating_add(jitter_samples.saturating_mul(16)),
+        jitter_samples,
         csv_bytes: values.saturating_mul(CSV_BYTES_PER_VALUE),
     })
 }

@@ -38,6 +38,7 @@ pub mod metrics;
 pub mod output;
 pub mod phi;
 pub mod plant_model;
+pub mod psd;
 pub mod run;
 pub mod sensing;
 pub mod setup;

@@ -1,5 +1,13 @@
 //! Metrics computed from a recorded trace. Names carry their units; angles and
 //! pointing errors are reported in mrad at this edge, everything else SI.
+//!
+//! The pointing jitter (`jitter_mrad`, when `specs.jitter_cutoff_hz` sets `f_c`)
+//! is the RMS of the inertial pointing error's content above `f_c`,
+//! `sqrt(integral_{f_c}^{f_s/2} P(f) df)` with `P` the Welch PSD
+//! ([`crate::psd`]) of the full-rate error after `specs.settling_s`: the part of
+//! the error that smears an exposure of `1/f_c`, the slower part being a pointing
+//! offset. The full-rate series is recorded into a [`PointingSeries`] allocated
+//! before the loop (its memory counts in the run's estimate, [`crate::estimate()`]).
 
 use std::collections::BTreeMap;
 
@@ -7,6 +15,7 @@ use azel_plant::{AXIS_NAMES, FrictionModel};
 
 use crate::integrator::Integrator;
 use crate::plant_model::{AxisMode, PHI, Q, V};
+use crate::psd::{self, Psd};
 use crate::setup::{ClosedLoopSpec, ControlMode};
 use crate::{SpecVerdict, Trace};
 
@@ -153,6 +162,76 @@ impl SampleStats {
     }
 }
 
+/// The full-rate inertial pointing error of both axes at or after `settling_s`,
+/// recorded at every controller sample into buffers allocated before the loop
+/// (never grown: a sample past the capacity is dropped, which the capacity from
+/// [`PointingSeries::capacity_for`] rules out).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PointingSeries {
+    settling_s: f64,
+    rad: [Vec<f64>; 2],
+    enabled: bool,
+}
+
+impl PointingSeries {
+    /// A series that records nothing (no jitter asked for).
+    pub fn disabled() -> Self {
+        Self::default()
+    }
+
+    /// The samples `k` of `0..=samples` (the loop's and the final one) with
+    /// `k / rate_hz >= settling_s`, plus one for rounding.
+    pub fn capacity_for(samples: u64, rate_hz: f64, settling_s: f64) -> u64 {
+        let before = (settling_s * rate_hz).floor().max(0.0) as u64;
+        samples.saturating_sub(before).saturating_add(2)
+    }
+
+    /// A recording series for `capacity` samples per axis; `None` when the memory
+    /// cannot be had.
+    pub fn try_with_capacity(settling_s: f64, capacity: u64) -> Option<Self> {
+        let cap = usize::try_from(capacity).ok()?;
+        let mut rad = [Vec::new(), Vec::new()];
+        for v in &mut rad {
+            v.try_reserve_exact(cap).ok()?;
+        }
+        Some(PointingSeries {
+            settling_s,
+            rad,
+            enabled: true,
+        })
+    }
+
+    /// Records the inertial pointing error (the inertial angle) at `t_s` when it
+    /// is at or after the settling time. Allocation-free.
+    #[inline]
+    pub fn record(&mut self, t_s: f64, it: &Integrator) {
+        if !self.enabled || t_s < self.settling_s {
+            return;
+        }
+        let y = it.state();
+        for i in 0..2 {
+            if self.rad[i].len() < self.rad[i].capacity() {
+                self.rad[i].push(y[PHI + i]);
+            }
+        }
+    }
+
+    /// The recorded error of `axis` (0 azimuth, 1 elevation), rad.
+    pub fn samples_rad(&self, axis: usize) -> &[f64] {
+        &self.rad[axis]
+    }
+
+    /// Welch PSDs of both axes, rad^2/Hz, with the segment length for a band
+    /// above `cutoff_hz` ([`psd::segment_len`]); `None` with fewer than two samples.
+    pub fn psd(&self, rate_hz: f64, cutoff_hz: f64) -> Option<[Psd; 2]> {
+        let n = psd::segment_len(self.rad[0].len(), rate_hz, cutoff_hz);
+        Some([
+            psd::welch(&self.rad[0], rate_hz, n)?,
+            psd::welch(&self.rad[1], rate_hz, n)?,
+        ])
+    }
+}
+
 /// Closed-loop metrics and spec verdicts, added to `metrics` and `specs`.
 ///
 /// Position mode, per axis, with `e = setpoint - angle` and the last setpoint
@@ -167,14 +246,24 @@ impl SampleStats {
 /// Inertial mode, per axis: `max_inertial_position_mrad` (the integral of the true
 /// inertial rate, Fig. 11; the `inertial_pointing` spec under a zero setpoint) and
 /// `rms_inertial_position_mrad` (RMS after `specs.settling_s`; the
-/// `inertial_pointing_rms` spec when `specs.inertial_pointing_rms_mrad` is set).
+/// `inertial_pointing_rms` spec when `specs.inertial_pointing_rms_mrad` is set);
+/// with `specs.jitter_cutoff_hz`, `jitter_mrad` and `jitter_cutoff_hz` from the
+/// Welch PSD of `series` (the `inertial_pointing_jitter` spec when
+/// `specs.inertial_pointing_jitter_mrad` is set), the PSDs returned.
 pub fn closed_loop(
     trace: &Trace,
     stats: &SampleStats,
+    series: &PointingSeries,
+    rate_hz: f64,
     control: &ClosedLoopSpec,
     metrics: &mut BTreeMap<String, BTreeMap<String, f64>>,
     specs: &mut Vec<SpecVerdict>,
-) {
+) -> Option<[Psd; 2]> {
+    let cutoff = control
+        .specs
+        .jitter_cutoff_hz
+        .filter(|_| control.mode == ControlMode::Inertial);
+    let psds = cutoff.and_then(|f_c| series.psd(rate_hz, f_c));
     let t = trace.column("t_s").unwrap_or_default();
     let t_end = t.last().copied().unwrap_or(0.0);
     for (i, axis) in AXIS_NAMES.iter().enumerate() {
@@ -257,9 +346,18 @@ pub fn closed_loop(
                         .unwrap_or(f64::NAN);
                     specs.push(verdict("inertial_pointing_rms", axis, rms, limit));
                 }
+                if let Some(f_c) = cutoff {
+                    let jitter = psds.as_ref().map_or(f64::NAN, |p| 1e3 * p[i].band_rms(f_c));
+                    m.insert("jitter_mrad".into(), jitter);
+                    m.insert("jitter_cutoff_hz".into(), f_c);
+                    if let Some(limit) = control.specs.inertial_pointing_jitter_mrad {
+                        specs.push(verdict("inertial_pointing_jitter", axis, jitter, limit));
+                    }
+                }
             }
         }
     }
+    psds
 }
 
 fn verdict(name: &str, axis: &str, value: f64, limit: f64) -> SpecVerdict {

@@ -45,6 +45,9 @@ pub struct RunOutput {
     pub trace: Trace,
     /// Metrics and verdicts.
     pub summary: Summary,
+    /// Welch PSDs of the azimuth and elevation pointing error after settling,
+    /// rad^2/Hz, when `specs.jitter_cutoff_hz` is set on an inertial run.
+    pub pointing_psd: Option<[crate::psd::Psd; 2]>,
 }
 
 /// Trace columns, SI units in the names.
@@ -195,6 +198,22 @@ pub fn simulate_observed(
     let window_s = closed.map_or(0.0, |c| c.specs.precision_window_s);
     let settling_s = closed.map_or(0.0, |c| c.specs.settling_s);
     let mut stats = metrics::SampleStats::new(spec.duration_s - window_s).with_settling(settling_s);
+    let mut series = match cost.jitter_samples {
+        0 => metrics::PointingSeries::disabled(),
+        n => metrics::PointingSeries::try_with_capacity(settling_s, n).ok_or_else(|| {
+            SimError::Invalid {
+                field: "control.specs.jitter_cutoff_hz".into(),
+                value: closed
+                    .and_then(|c| c.specs.jitter_cutoff_hz)
+                    .unwrap_or(f64::NAN)
+                    .to_string(),
+                allowed: format!(
+                    "a pointing-error series that fits in memory ({n} samples of 2 axes \
+                     cannot be allocated): shorten the run or remove the cut-off"
+                ),
+            }
+        })?,
+    };
     // Sample instants as k / f_c, not accumulated: t_k is the double nearest
     // k T, so the trace's time column reads 0.01, not 1.0000000000000002e-2.
     let rate_hz = sim.control_rate_hz;
@@ -202,6 +221,7 @@ pub fn simulate_observed(
         let t = k as f64 / rate_hz;
         let meas = sensing.measure(spec, &it);
         stats.record(t, &it, position_mode.then(|| source.setpoint(t)));
+        series.record(t, &it);
         command = realize_command(spec, source.command(t, &meas));
         if k % decimation == 0 {
             record(&mut trace, t, &it, &meas, command, source.setpoint(t));
@@ -226,9 +246,17 @@ pub fn simulate_observed(
     let numerics = it.stats();
     let mut metrics = stats.metrics(&trace, period);
     let mut specs = Vec::new();
-    if let Some(control) = closed {
-        metrics::closed_loop(&trace, &stats, control, &mut metrics, &mut specs);
-    }
+    let pointing_psd = closed.and_then(|control| {
+        metrics::closed_loop(
+            &trace,
+            &stats,
+            &series,
+            rate_hz,
+            control,
+            &mut metrics,
+            &mut specs,
+        )
+    });
     let pass = specs.iter().all(|s: &crate::SpecVerdict| s.pass);
     let summary = Summary {
         scenario: spec.name.clone(),
@@ -246,7 +274,11 @@ pub fn simulate_observed(
         warnings: Vec::new(),
         wall_time_s: start.elapsed().as_secs_f64(),
     };
-    Ok(RunOutput { trace, summary })
+    Ok(RunOutput {
+        trace,
+        summary,
+        pointing_psd,
+    })
 }
 
 /// Where the computation delay splits one sample period into plant steps.

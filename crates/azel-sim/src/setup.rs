@@ -575,6 +575,16 @@ pub struct SpecLimits {
     /// axis); no verdict when absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inertial_pointing_rms_mrad: Option<f64>,
+    /// Jitter cut-off `f_c`, Hz (e.g. 1 / a camera's exposure time): when set, an
+    /// inertial run records its full-rate pointing error after `settling_s` and
+    /// reports `jitter_mrad`, the RMS of its content above `f_c` (Welch PSD,
+    /// `crate::psd`); none when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jitter_cutoff_hz: Option<f64>,
+    /// Inertial pointing jitter limit, mrad (`jitter_mrad` of each axis; needs
+    /// `jitter_cutoff_hz`); no verdict when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inertial_pointing_jitter_mrad: Option<f64>,
 }
 
 impl Default for SpecLimits {
@@ -585,6 +595,8 @@ impl Default for SpecLimits {
             precision_window_s: 2.0,
             settling_s: 0.0,
             inertial_pointing_rms_mrad: None,
+            jitter_cutoff_hz: None,
+            inertial_pointing_jitter_mrad: None,
         }
     }
 }

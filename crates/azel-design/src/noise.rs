@@ -1,0 +1,285 @@
+//! Sensor noise through the sampled closed loop: the linear prediction of the
+//! pointing error (the inertial angle) a gyro's errors cause, for the error
+//! budget and the simulator's tests.
+//!
+//! Model. The cascade of [`crate::loops::cascade_on`] with the inertial angle
+//! `phi' = v` appended to the plant (no base motion: the inertial rate is the axis
+//! rate), sampled with the run's [`Timing`]: `X[k+1] = A X[k] + B r[k]`,
+//! `phi[k] = C X[k]` ([`cascade_pointing`]). An additive gyro error `n_k` on the
+//! sampled reading enters exactly where the reference does, with the sign flipped
+//! (`r - (g + n)`), so it drives the same `B`. The angle has a pole at `z = 1`
+//! that the loop does not feed back: under white rate noise it is a random walk.
+//!
+//! The error inputs (`azel_plant::sensors::gyro_error`, per sample at the
+//! control rate): white noise of variance `sigma^2 = N^2 f_s` (angle random
+//! walk `N`); a constant bias; a first-order process `s[k+1] = alpha s[k] + w_k`,
+//! `E w^2 = q` (Gauss-Markov bias instability: `alpha = exp(-T/tau)`; rate random
+//! walk: `alpha = 1`, `s_0 = 0`).
+//!
+//! Two predictions:
+//! - **Mean square over a window** ([`windowed_mean_square`]): the covariance
+//!   recursion `P[k+1] = A P A^T + B Q B^T` from `P[0]` (the process's initial
+//!   variance, the loop at rest) with the first-order process as an extra state;
+//!   `E phi_k^2 = C P_k C^T` averaged over the window's samples. The random-walk
+//!   terms grow with time, so this is the expected mean square *over that window*,
+//!   not a stationary value.
+//! - **Band power above `f_c`** ([`band_mean_square`]): `integral_{f_c}^{f_N}
+//!   |H(e^{j w T})|^2 S(f) df` with the one-sided input density `S = 2 sigma^2 T`
+//!   (white) or `2 q T / |1 - alpha e^{-j w T}|^2` (first order), `f_N = f_s/2`:
+//!   finite for `f_c > 0` even for the random walk. A constant bias has none.
+//!
+//! Checked against the simulator (friction off, linear loop):
+//! `azel-sim/tests/gyro_noise_linear.rs`.
+
+use azel_plant::sensors::GyroParams;
+use nalgebra::{DMatrix, DVector, RowDVector};
+
+use crate::error::DesignError;
+use crate::loops::{Law, SampledClosedLoop, close, rate_and_gyro};
+use crate::tf::{Timing, resolvent};
+
+/// An additive error on the sampled gyro reading, rad/s, per control sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GyroErrorInput {
+    /// White noise of variance `variance` (rad/s)^2 per sample (`N^2 f_s`).
+    White {
+        /// Per-sample variance, (rad/s)^2.
+        variance: f64,
+    },
+    /// A constant bias, rad/s.
+    Constant {
+        /// The bias, rad/s.
+        value_rad_s: f64,
+    },
+    /// `s[k+1] = pole s[k] + w_k`, `E w_k^2 = drive_variance`, `E s_0^2 =
+    /// initial_variance`.
+    FirstOrder {
+        /// `alpha` (`exp(-T/tau)` for a Gauss-Markov process, 1 for a random walk).
+        pole: f64,
+        /// `q`, (rad/s)^2.
+        drive_variance: f64,
+        /// `E s_0^2`, (rad/s)^2.
+        initial_variance: f64,
+    },
+}
+
+/// The cascade of [`crate::loops::cascade_on`] (rate plant `v' = -a v + b u`,
+/// gyro (4), inner and outer PI `[K_p, K_i]`) with the inertial angle `phi' = v`
+/// as a fourth plant state and as the output: the pointing error's response to
+/// the reference (and to an additive gyro error, with the sign flipped).
+///
+/// # Errors
+/// As [`crate::tf::StateSpace::c2d_zoh_delayed`].
+pub fn cascade_pointing(
+    a: f64,
+    b: f64,
+    gyro: &GyroParams,
+    [inner_kp, inner_ki]: [f64; 2],
+    [outer_kp, outer_ki]: [f64; 2],
+    timing: Timing,
+) -> Result<SampledClosedLoop, DesignError> {
+    let t = timing.sample_time_s;
+    let (a3, b3) = rate_and_gyro(a, b, gyro);
+    let mut pa = DMatrix::zeros(4, 4);
+    pa.view_mut((0, 0), (3, 3)).copy_from(&a3);
+    pa[(3, 0)] = 1.0;
+    let mut pb = DVector::zeros(4);
+    pb.rows_mut(0, 3).copy_from(&b3);
+    // Over [v, g, gdot, phi, x_i, x_o]: w = K_po (r - g) + K_io x_o; e_i = w - v.
+    let e_i = RowDVector::from_vec(vec![-1.0, -outer_kp, 0.0, 0.0, 0.0, outer_ki]);
+    let mut u_row = &e_i * inner_kp;
+    u_row[4] += inner_ki;
+    let mut update = DMatrix::zeros(2, 6);
+    update.row_mut(0).copy_from(&(&e_i * t));
+    update[(1, 1)] = -t;
+    let law = Law {
+        u_row,
+        u_ref: inner_kp * outer_kp,
+        update,
+        update_ref: DVector::from_vec(vec![t * outer_kp, t]),
+    };
+    close(
+        pa,
+        pb,
+        RowDVector::from_vec(vec![0.0, 0.0, 0.0, 1.0]),
+        timing,
+        &law,
+    )
+}
+
+/// `E y_k^2` averaged over the samples `k` in `start..end` of `sys` driven from
+/// rest by `input` on its reference (the covariance recursion of the module
+/// doc); NaN for an empty window.
+pub fn windowed_mean_square(
+    sys: &SampledClosedLoop,
+    input: GyroErrorInput,
+    start: usize,
+    end: usize,
+) -> f64 {
+    if end <= start {
+        return f64::NAN;
+    }
+    let n = sys.a.nrows();
+    // Augment with the input process as state n (the white input has none).
+    let (size, a, q_b, p0) = match input {
+        GyroErrorInput::White { variance } => (
+            n,
+            sys.a.clone(),
+            &sys.b * sys.b.transpose() * variance,
+            DMatrix::zeros(n, n),
+        ),
+        GyroErrorInput::Constant { value_rad_s } => {
+            augmented(sys, 1.0, 0.0, value_rad_s * value_rad_s)
+        }
+        GyroErrorInput::FirstOrder {
+            pole,
+            drive_variance,
+            initial_variance,
+        } => augmented(sys, pole, drive_variance, initial_variance),
+    };
+    let mut c = RowDVector::zeros(size);
+    c.columns_mut(0, n).copy_from(&sys.c);
+    let at = a.transpose();
+    let mut p = p0;
+    let mut sum = 0.0;
+    for k in 0..end {
+        if k >= start {
+            sum += (&c * &p * c.transpose())[0];
+        }
+        p = &a * &p * &at + &q_b;
+    }
+    sum / (end - start) as f64
+}
+
+/// The system with the first-order input as its last state: `[A, B; 0, alpha]`,
+/// the drive's covariance on that state and the initial covariance.
+fn augmented(
+    sys: &SampledClosedLoop,
+    pole: f64,
+    drive: f64,
+    initial: f64,
+) -> (usize, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let n = sys.a.nrows();
+    let mut a = DMatrix::zeros(n + 1, n + 1);
+    a.view_mut((0, 0), (n, n)).copy_from(&sys.a);
+    a.view_mut((0, n), (n, 1)).copy_from(&sys.b);
+    a[(n, n)] = pole;
+    let mut q = DMatrix::zeros(n + 1, n + 1);
+    q[(n, n)] = drive;
+    let mut p0 = DMatrix::zeros(n + 1, n + 1);
+    p0[(n, n)] = initial;
+    (n + 1, a, q, p0)
+}
+
+/// `integral_{f_lo}^{f_hi} |H(e^{j 2 pi f T})|^2 S(f) df` with `S` the one-sided
+/// density of `input` (module doc): the mean square of the output's content in
+/// the band, e.g. the squared jitter above `f_lo = f_c` up to `f_hi = f_s / 2`.
+/// Composite Simpson on a logarithmic grid of 4096 intervals; 0 for a constant
+/// input or an empty band.
+pub fn band_mean_square(
+    sys: &SampledClosedLoop,
+    input: GyroErrorInput,
+    f_lo: f64,
+    f_hi: f64,
+) -> f64 {
+    let t = sys.timing.sample_time_s;
+    let tau = std::f64::consts::TAU;
+    let density = |f: f64| -> f64 {
+        let z = nalgebra::Complex::from_polar(1.0, tau * f * t);
+        let h = resolvent(&sys.a, &sys.b, &sys.c, 0.0, z).norm_sqr();
+        let s = match input {
+            GyroErrorInput::White { variance } => 2.0 * variance * t,
+            GyroErrorInput::Constant { .. } => 0.0,
+            GyroErrorInput::FirstOrder {
+                pole,
+                drive_variance,
+                ..
+            } => {
+                let den = nalgebra::Complex::new(1.0, 0.0) - pole / z;
+                2.0 * drive_variance * t / den.norm_sqr()
+            }
+        };
+        h * s
+    };
+    if !(f_lo > 0.0 && f_hi > f_lo) {
+        return 0.0;
+    }
+    // In u = ln f: integral of f S(f) du.
+    let intervals = 4096;
+    let (u0, u1) = (f_lo.ln(), f_hi.ln());
+    let du = (u1 - u0) / intervals as f64;
+    let g = |i: usize| {
+        let f = (u0 + i as f64 * du).exp();
+        f * density(f)
+    };
+    let mut sum = g(0) + g(intervals);
+    for i in 1..intervals {
+        sum += if i % 2 == 1 { 4.0 } else { 2.0 } * g(i);
+    }
+    sum * du / 3.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A pure integrator `x[k+1] = x[k] + T r[k]` (the angle of a held rate):
+    /// under white `r` of variance `sigma^2`, `E x_k^2 = k sigma^2 T^2`, whose mean
+    /// over `k = 0..K` is `sigma^2 T^2 (K-1)/2`; under a constant `c`, `x_k = k T c`,
+    /// mean square `(T c)^2 (K-1)(2K-1)/6`, the same as a first-order input of
+    /// pole 1, no drive and initial variance `c^2`.
+    #[test]
+    fn random_walk_mean_square() {
+        let t = 1e-3;
+        let sys = SampledClosedLoop {
+            a: DMatrix::from_element(1, 1, 1.0),
+            b: DVector::from_element(1, t),
+            c: RowDVector::from_element(1, 1.0),
+            timing: Timing::new(t, 0.0).unwrap(),
+        };
+        let sigma2 = 4.0;
+        let k = 1000;
+        let got = windowed_mean_square(&sys, GyroErrorInput::White { variance: sigma2 }, 0, k);
+        let want = sigma2 * t * t * (k as f64 - 1.0) / 2.0;
+        assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+        // A constant input c: y_k = k T c, mean of squares (T c)^2 (K-1)(2K-1)/6.
+        let c = 0.5;
+        let got = windowed_mean_square(&sys, GyroErrorInput::Constant { value_rad_s: c }, 0, k);
+        let kf = k as f64;
+        let want = (t * c).powi(2) * (kf - 1.0) * (2.0 * kf - 1.0) / 6.0;
+        assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+        // The same through a first-order process with pole 1 and no drive.
+        let got = windowed_mean_square(
+            &sys,
+            GyroErrorInput::FirstOrder {
+                pole: 1.0,
+                drive_variance: 0.0,
+                initial_variance: c * c,
+            },
+            0,
+            k,
+        );
+        assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+    }
+
+    /// The band power of a pure integrator `T/(z - 1)` under white noise:
+    /// `|H|^2 = T^2 / (4 sin^2(w T / 2))`, whose integral against `2 sigma^2 T`
+    /// from `f_1` to `f_2` is `sigma^2 T^2 / (2 pi) [cot(pi f_1 T) - cot(pi f_2 T)]`.
+    #[test]
+    fn band_power_of_an_integrator() {
+        let t = 1e-3;
+        let sys = SampledClosedLoop {
+            a: DMatrix::from_element(1, 1, 1.0),
+            b: DVector::from_element(1, t),
+            c: RowDVector::from_element(1, 1.0),
+            timing: Timing::new(t, 0.0).unwrap(),
+        };
+        let sigma2 = 2.0;
+        let (f1, f2) = (3.0, 400.0);
+        let pi = std::f64::consts::PI;
+        let cot = |x: f64| 1.0 / x.tan();
+        let want = sigma2 * t * t / (2.0 * pi) * (cot(pi * f1 * t) - cot(pi * f2 * t));
+        let got = band_mean_square(&sys, GyroErrorInput::White { variance: sigma2 }, f1, f2);
+        assert!((got / want - 1.0).abs() < 1e-9, "{got} vs {want}");
+    }
+}
