@@ -10,6 +10,7 @@
 //! | `fig9-phase-plane.svg` | Fig. 9 | position | (error, velocity) with the ellipse (10) |
 //! | `fig10-inertial-rate.svg` | Fig. 10 | inertial | inertial rate under the base motion (15) |
 //! | `fig11-inertial-position.svg/.png` | Fig. 11 | inertial | inertial position with the ±limit band |
+//! | `pointing-error-psd.svg/.png` | — | inertial, `specs.jitter_cutoff_hz` set | Welch PSD of the pointing error, the jitter cut-off |
 //! | `comparison-inertial-position.svg/.png` | Sect. 4 | two inertial runs | cascade against friction compensation |
 //!
 //! Units at this edge: angles in mrad and rates in mrad/s (the specs are in mrad),
@@ -454,7 +455,73 @@ fn inertial_figures(
         ),
         |path| Ok(pos.render(path)?),
     )?);
+    if let Some(fig) = pointing_psd_figure(s, out, dir)? {
+        figs.push(fig);
+    }
     Ok(figs)
+}
+
+/// The pointing-error PSD of both axes (`specs.jitter_cutoff_hz` set): Welch's
+/// one-sided density in dB re 1 mrad^2/Hz on a logarithmic frequency axis, with
+/// the cut-off above which the jitter is integrated. `None` without a PSD.
+fn pointing_psd_figure(
+    s: &Scenario,
+    out: &RunOutput,
+    dir: &Path,
+) -> Result<Option<Figure>, ReportError> {
+    let (Some(psd), Some(f_c)) = (
+        &out.pointing_psd,
+        s.control.as_ref().and_then(|c| c.specs.jitter_cutoff_hz),
+    ) else {
+        return Ok(None);
+    };
+    let mut c = LineChart::new(
+        "Pointing-error PSD (Welch, Hann, 50 % overlap)",
+        "frequency (Hz)",
+        "PSD (dB re 1 mrad^2/Hz)",
+    );
+    c.log_x = true;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for (i, (axis, _)) in AXES.into_iter().enumerate() {
+        let pts: Vec<(f64, f64)> = psd[i]
+            .frequency_hz
+            .iter()
+            .zip(&psd[i].density)
+            .skip(1)
+            .filter(|(_, p)| **p > 0.0)
+            .map(|(&f, &p)| (f, 10.0 * (1e6 * p).log10()))
+            .collect();
+        for p in &pts {
+            lo = lo.min(p.1);
+            hi = hi.max(p.1);
+        }
+        let jitter = 1e3 * psd[i].band_rms(f_c);
+        c.series.push(trace_series(
+            format!("{axis} (jitter above {f_c} Hz: {jitter:.4} mrad)"),
+            pts,
+        ));
+    }
+    if lo.is_finite() && hi.is_finite() {
+        c.series
+            .push(vline(format!("cut-off {f_c} Hz"), f_c, lo, hi));
+    }
+    let fig = both_formats(
+        dir,
+        "pointing-error-psd",
+        "Pointing-error PSD and jitter".into(),
+        format!(
+            "The power spectral density of each axis's inertial pointing error after \
+             settling (Welch: Hann windows, 50 % overlap, {} segments of {:.4} Hz bins). \
+             The jitter is the RMS of the part right of the cut-off ({f_c} Hz, e.g. one \
+             over a camera's exposure time), the square root of the area under the \
+             curve there; what lies left of it moves the image between exposures \
+             rather than smearing one. The numbers are in pointing-psd.csv.",
+            psd[0].segments, psd[0].bin_hz
+        ),
+        |path| Ok(c.render(path)?),
+    )?;
+    Ok(Some(fig))
 }
 
 /// The comparison (end of Section 4): inertial position of two runs on the same
@@ -498,7 +565,7 @@ pub fn comparison_figure(
 
 /// Draws one figure as `STEM.svg` and `STEM.png` in `dir` (`draw` is called once
 /// per file) and describes it for the page.
-fn both_formats(
+pub(crate) fn both_formats(
     dir: &Path,
     stem: &str,
     title: String,

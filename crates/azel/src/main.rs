@@ -33,6 +33,7 @@ macro_rules! errln {
 }
 pub(crate) use {errln, out, outln};
 
+mod budget_cmd;
 mod campaign_cmd;
 mod commands;
 mod design_cmd;
@@ -129,6 +130,9 @@ enum Command {
         #[arg(long, value_name = "N", default_value_t = 200)]
         map_points: usize,
     },
+    /// The pointing-error budget: each error source alone, all together, their
+    /// root-sum-square and the linear prediction of the gyro noise terms.
+    Budget(budget_cmd::BudgetArgs),
     /// Run a Monte Carlo robustness campaign, or merge shard folders (`azel campaign merge`).
     Campaign(campaign_cmd::CampaignArgs),
     /// Write an identification experiment for the rig (CSV) and its rehearsal scenario.
@@ -313,6 +317,7 @@ fn dispatch(cli: Cli) -> Result<Status, Failure> {
             },
         ),
         Some(Command::Campaign(args)) => campaign_cmd::campaign(args),
+        Some(Command::Budget(args)) => budget_cmd::budget(&args),
         Some(Command::Experiment(args)) => identify_cmd::experiment(args),
         Some(Command::Identify(args)) => identify_cmd::identify(args),
         Some(Command::Scenarios { action: None }) => commands::list(),

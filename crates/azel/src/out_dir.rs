@@ -1,5 +1,6 @@
 //! The output-folder rule, one implementation for every command that writes a
-//! folder (`azel paper`, `azel run`, `azel campaign`, `azel campaign merge`).
+//! folder (`azel paper`, `azel run`, `azel campaign`, `azel campaign merge`,
+//! `azel budget`).
 //!
 //! Checked before anything is computed, so nothing runs for a folder that cannot
 //! take it and nothing is overwritten that the user did not ask for:
@@ -13,7 +14,8 @@
 //!   only the command's own files are written; nothing is deleted);
 //! * not a folder, not creatable or not writable: exit 2.
 //!
-//! One marker per command (`.azel-paper`, `.azel-run`, `.azel-campaign`), not one
+//! One marker per command (`.azel-paper`, `.azel-run`, `.azel-campaign`,
+//! `.azel-budget`), not one
 //! for all: `azel run --out` into a paper folder would otherwise overwrite the
 //! paper's `summary.json` (an array of four summaries) with one run's, silently.
 
@@ -31,6 +33,8 @@ pub(crate) enum Kind {
     Run,
     /// `azel campaign` and `azel campaign merge`.
     Campaign,
+    /// `azel budget`.
+    Budget,
 }
 
 impl Kind {
@@ -40,6 +44,7 @@ impl Kind {
             Kind::Paper => ".azel-paper",
             Kind::Run => ".azel-run",
             Kind::Campaign => ".azel-campaign",
+            Kind::Budget => ".azel-budget",
         }
     }
 
@@ -49,6 +54,7 @@ impl Kind {
             Kind::Paper => "azel paper",
             Kind::Run => "azel run",
             Kind::Campaign => "azel campaign",
+            Kind::Budget => "azel budget",
         }
     }
 }

@@ -120,7 +120,19 @@ pub(crate) fn write_data(dir: &Path, out: &RunOutput) -> Result<(), Failure> {
     text.push('\n');
     write_atomic(&sp, text.as_bytes()).map_err(io_fail(&sp))?;
     let tp = dir.join("trace.csv");
-    write_atomic_with(&tp, |w| out.trace.write_csv(w)).map_err(io_fail(&tp))
+    write_atomic_with(&tp, |w| out.trace.write_csv(w)).map_err(io_fail(&tp))?;
+    if let Some(psd) = &out.pointing_psd {
+        let pp = dir.join("pointing-psd.csv");
+        write_atomic_with(&pp, |w| {
+            writeln!(w, "frequency_hz,az_psd_rad2_per_hz,el_psd_rad2_per_hz")?;
+            for (k, f) in psd[0].frequency_hz.iter().enumerate() {
+                writeln!(w, "{f},{},{}", psd[0].density[k], psd[1].density[k])?;
+            }
+            Ok(())
+        })
+        .map_err(io_fail(&pp))?;
+    }
+    Ok(())
 }
 
 struct Done {

@@ -9,6 +9,7 @@
 //! elements are written with an explicit end tag, `<meta ...></meta>`, which
 //! HTML parsers ignore), so tests parse them with an XML parser.
 
+pub mod budget;
 pub mod campaign;
 pub mod index;
 pub mod scenario;

@@ -31,10 +31,12 @@
 //!   no `-0.0`, no `0.30000000000000004`; the plot areas leave room for the
 //!   outermost labels.
 
+mod bar;
 mod heatmap;
 pub mod legend;
 mod line;
 
+pub use bar::BarChart;
 pub use heatmap::{HeatMap, Mark};
 pub use line::{LineChart, Series, render_panels};
 
