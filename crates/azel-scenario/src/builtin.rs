@@ -63,6 +63,18 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Figs. 10-11 LuGre case with a consumer MEMS gyro (ICM-20602 class): noise, bias drift, 1 % scale"
     ),
     builtin!(
+        "fig10-inertial-lugre-tactical-mems",
+        "Figs. 10-11 LuGre case with a tactical MEMS gyro (STIM300 class): 0.15 deg/rt-h ARW, 0.5 deg/h bias instability"
+    ),
+    builtin!(
+        "fig10-inertial-lugre-fog",
+        "Figs. 10-11 LuGre case with a fibre-optic gyro (KVH 1750 class): 0.012 deg/rt-h ARW, 0.05 deg/h bias instability"
+    ),
+    builtin!(
+        "uav-camera-gimbal",
+        "Small UAV camera gimbal: direct-drive BLDC, consumer MEMS gyro, encoder-difference rate, 500 Hz"
+    ),
+    builtin!(
         "paper" / "fig8-position-steps",
         "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
     ),
