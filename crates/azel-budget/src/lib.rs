@@ -37,6 +37,10 @@
 //! scatters about it by tens of percent (`azel-sim/tests/gyro_noise_linear.rs`
 //! checks both predictions against the simulator within 5 %).
 //!
+//! The model's inner loop reads a tachometer: with `rate_source =
+//! "encoder-difference"` (whose low-pass is not in the model) and for other
+//! laws than the cascade there is no prediction.
+//!
 //! # Determinism
 //!
 //! The runs are independent and run in parallel (rayon); each is a pure function
@@ -46,7 +50,7 @@
 use azel_control::InertialLaw;
 use azel_design::loops::SampledClosedLoop;
 use azel_design::noise::{self, GyroErrorInput};
-use azel_plant::sensors::{GyroGrade, GyroParams};
+use azel_plant::sensors::{GyroGrade, GyroParams, RateSource};
 use azel_plant::{AXIS_NAMES, BaseMotion, FrictionModel};
 use azel_scenario::{Resolved, Scenario};
 use azel_sim::setup::Commands;
@@ -498,6 +502,11 @@ fn window_samples(s: &Scenario, settling_s: f64) -> (usize, usize) {
 /// The pointing loops of both axes for a cascade controller (none for another
 /// law or when the model cannot be built).
 fn pointing_models(s: &Scenario, resolved: &Resolved) -> Option<[SampledClosedLoop; 2]> {
+    // The model's inner loop reads the tachometer: the encoder difference's
+    // filter is not in it.
+    if s.sensors.rate_source != RateSource::Tachometer {
+        return None;
+    }
     let config = resolved.config()?;
     let InertialLaw::Cascade(gains) = &config.inertial else {
         return None;

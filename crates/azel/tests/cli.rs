@@ -17,6 +17,9 @@ mod validation;
 #[path = "cli/identify.rs"]
 mod identify;
 
+#[path = "cli/budget.rs"]
+mod budget;
+
 /// A temporary folder to work in (deleted on drop).
 struct Dir {
     tmp: tempfile::TempDir,
