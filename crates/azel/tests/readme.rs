@@ -229,11 +229,107 @@ fn every_readme_command_runs_and_every_number_is_what_it_computes() {
         ),
     );
 
+    // What the 0.5 mrad spec becomes with each gyro grade: the table, row by row.
+    for claim in grade_rows(&|name| summary(name)) {
+        states(&text, &claim);
+    }
+
+    // The budget of the tactical-MEMS case: the leading sources, their RSS, the total.
+    let budget = json(&dir.path().join("results/budget-tactical/budget.json"));
+    for claim in budget_claims(&budget) {
+        states(&text, &claim);
+    }
+
+    // The UAV camera gimbal.
+    let uav = summary("uav-camera-gimbal");
+    let m = |axis: &str, name: &str| {
+        uav["metrics"][axis][name]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no {name} on {axis}"))
+    };
+    states(
+        &text,
+        &format!(
+            "{:.2} / {:.2} mrad peak, {:.2} / {:.2} mrad RMS after {} s, jitter above {} Hz \
+             {:.3} / {:.3} mrad",
+            m("azimuth", "max_inertial_position_mrad"),
+            m("elevation", "max_inertial_position_mrad"),
+            m("azimuth", "rms_inertial_position_mrad"),
+            m("elevation", "rms_inertial_position_mrad"),
+            2,
+            m("azimuth", "jitter_cutoff_hz"),
+            m("azimuth", "jitter_mrad"),
+            m("elevation", "jitter_mrad"),
+        ),
+    );
+
     // The robustness campaign: its table and the numbers of the text around it.
     let campaign = json(&dir.path().join("results/paper-robustness/summary.json"));
     for claim in campaign_claims(&campaign) {
         states(&text, &claim);
     }
+}
+
+/// The README's per-grade table rows: gyro, scenario, peak and RMS per axis
+/// (mrad, three decimals) and the 0.5 mrad verdict, from each run's summary.
+fn grade_rows(summary: &dyn Fn(&str) -> serde_json::Value) -> Vec<String> {
+    [
+        ("ideal (the paper's)", "fig10-inertial-lugre"),
+        ("consumer MEMS", "fig10-inertial-lugre-consumer-mems"),
+        ("tactical MEMS", "fig10-inertial-lugre-tactical-mems"),
+        ("fibre-optic (FOG)", "fig10-inertial-lugre-fog"),
+    ]
+    .iter()
+    .map(|(gyro, name)| {
+        let s = summary(name);
+        let m = |axis: &str, k: &str| s["metrics"][axis][k].as_f64().expect("metric");
+        format!(
+            "| {gyro} | `{name}` | {:.3} / {:.3} | {:.3} / {:.3} | {} |",
+            m("azimuth", "max_inertial_position_mrad"),
+            m("elevation", "max_inertial_position_mrad"),
+            m("azimuth", "rms_inertial_position_mrad"),
+            m("elevation", "rms_inertial_position_mrad"),
+            if s["pass"].as_bool().expect("pass") {
+                "pass"
+            } else {
+                "FAIL"
+            }
+        )
+    })
+    .collect()
+}
+
+/// The numbers the README gives from a `budget.json`: each source's RMS per
+/// axis with its linear prediction where it has one, the RSS and the total.
+fn budget_claims(b: &serde_json::Value) -> Vec<String> {
+    let f = |v: &serde_json::Value| format!("{:.3}", v.as_f64().expect("a number"));
+    let mut out = Vec::new();
+    for s in b["sources"].as_array().expect("sources") {
+        let name = s["source"].as_str().expect("source");
+        let rms = |axis: &str| f(&s[axis]["rms_mrad"]);
+        if matches!(
+            name,
+            "base motion" | "gyro angle random walk" | "gyro bias instability"
+        ) {
+            let mut claim = format!("{name}: {} / {} mrad RMS", rms("azimuth"), rms("elevation"));
+            if let Some(p) = s["azimuth"].get("predicted_rms_mrad") {
+                claim.push_str(&format!(
+                    " (predicted {} / {})",
+                    f(p),
+                    f(&s["elevation"]["predicted_rms_mrad"])
+                ));
+            }
+            out.push(claim);
+        }
+    }
+    out.push(format!(
+        "root-sum-square {} / {} mrad against {} / {} mrad all together",
+        f(&b["rss"]["azimuth"]["rms_mrad"]),
+        f(&b["rss"]["elevation"]["rms_mrad"]),
+        f(&b["total"]["azimuth"]["rms_mrad"]),
+        f(&b["total"]["elevation"]["rms_mrad"]),
+    ));
+    out
 }
 
 /// A proportion as the README writes it: `100 %`, `84.9 %`.
