@@ -2,9 +2,27 @@
 //! alone, the run with all of them, their root-sum-square, and beside each gyro
 //! noise term the linear prediction from the design's sampled closed loop.
 //!
+//! # Example
+//!
+//! ```
+//! let mut s = azel_scenario::builtin("fig10-inertial-lugre-consumer-mems")
+//!     .expect("built-in")
+//!     .load()?;
+//! s.duration_s = 1.0;
+//! let b = azel_budget::budget(&s)?;
+//! assert_eq!(b.sources[0].source, "base motion");
+//! // The gyro's white noise has its linear prediction beside it.
+//! let arw = b.sources.iter().find(|r| r.source == "gyro angle random walk").unwrap();
+//! assert!(arw.axes.azimuth.predicted_rms_mrad.is_some());
+//! // The root-sum-square row is that of the sources, by definition.
+//! let sum: f64 = b.sources.iter().map(|r| r.axes.azimuth.rms_mrad.powi(2)).sum();
+//! assert_eq!(b.rss.azimuth.rms_mrad, sum.sqrt());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Method
 //!
-//! The scenario is resolved once ([`azel_scenario::resolve`]): every run uses the
+//! The scenario is resolved once ([`azel_scenario::resolve()`]): every run uses the
 //! controller designed for the full scenario (as a campaign does,
 //! [`azel_scenario::Resolved::spec_on`]), so a source's row measures what that
 //! source does to *this* controller. The *ideal* scenario is the full one with every

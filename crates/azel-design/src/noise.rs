@@ -201,7 +201,7 @@ pub fn band_mean_square(
         };
         h * s
     };
-    if !(f_lo > 0.0 && f_hi > f_lo) {
+    if f_lo.is_nan() || f_hi.is_nan() || f_lo <= 0.0 || f_hi <= f_lo {
         return 0.0;
     }
     // In u = ln f: integral of f S(f) du.

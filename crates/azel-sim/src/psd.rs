@@ -71,7 +71,7 @@ pub fn segment_len(len: usize, sample_rate_hz: f64, cutoff_hz: f64) -> usize {
     }
     let longest = 1usize << (usize::BITS - 1 - len.leading_zeros());
     let wanted = (32.0 * sample_rate_hz / cutoff_hz).ceil();
-    if !(wanted.is_finite()) || wanted >= longest as f64 {
+    if !wanted.is_finite() || wanted >= longest as f64 {
         return longest;
     }
     (wanted as usize).next_power_of_two().clamp(2, longest)
@@ -81,7 +81,7 @@ pub fn segment_len(len: usize, sample_rate_hz: f64, cutoff_hz: f64) -> usize {
 /// samples (Hann, 50 % overlap, mean removed per segment). `None` when
 /// `segment < 2`, `segment > x.len()` or the rate is not positive.
 pub fn welch(x: &[f64], sample_rate_hz: f64, segment: usize) -> Option<Psd> {
-    if segment < 2 || segment > x.len() || !(sample_rate_hz > 0.0) {
+    if segment < 2 || segment > x.len() || sample_rate_hz.is_nan() || sample_rate_hz <= 0.0 {
         return None;
     }
     let n = segment;

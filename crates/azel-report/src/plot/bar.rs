@@ -58,7 +58,7 @@ impl BarChart {
             .flatten()
             .filter(|v| v.is_finite())
             .fold(0.0f64, |a, &v| a.max(v));
-        if !(top > 0.0) {
+        if top <= 0.0 {
             return Err(PlotError::Data {
                 path: path.display().to_string(),
                 reason: format!("bar chart `{}` has no positive value", self.title),
