@@ -60,6 +60,21 @@ fn bases() -> &'static [Base] {
             .map(|(b, text)| {
                 let mut table: toml::Table = toml::from_str(&text).expect("built-ins parse");
                 table.insert("duration_s".into(), toml::Value::Float(DURATION_S));
+                // Windows that need the full duration go with it (a settling time
+                // and a jitter cut-off are bounded by the run's length).
+                if let Some(specs) = table
+                    .get_mut("control")
+                    .and_then(|c| c.get_mut("specs"))
+                    .and_then(|s| s.as_table_mut())
+                {
+                    for key in [
+                        "settling_s",
+                        "jitter_cutoff_hz",
+                        "inertial_pointing_jitter_mrad",
+                    ] {
+                        specs.remove(key);
+                    }
+                }
                 let text = toml::to_string(&table).expect("serializes");
                 let scenario = load_str(&text, b.name).expect("built-ins load");
                 let design = scenario
