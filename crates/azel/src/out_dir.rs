@@ -1,6 +1,6 @@
 //! The output-folder rule, one implementation for every command that writes a
 //! folder (`azel paper`, `azel run`, `azel campaign`, `azel campaign merge`,
-//! `azel sweep`).
+//! `azel sweep`, `azel budget`).
 //!
 //! Checked before anything is computed, so nothing runs for a folder that cannot
 //! take it and nothing is overwritten that the user did not ask for:
@@ -15,7 +15,7 @@
 //! * not a folder, not creatable or not writable: exit 2.
 //!
 //! One marker per command (`.azel-paper`, `.azel-run`, `.azel-campaign`,
-//! `.azel-sweep`), not one
+//! `.azel-sweep`, `.azel-budget`), not one
 //! for all: `azel run --out` into a paper folder would otherwise overwrite the
 //! paper's `summary.json` (an array of four summaries) with one run's, silently.
 
@@ -35,6 +35,8 @@ pub(crate) enum Kind {
     Campaign,
     /// `azel sweep`.
     Sweep,
+    /// `azel budget`.
+    Budget,
 }
 
 impl Kind {
@@ -45,6 +47,7 @@ impl Kind {
             Kind::Run => ".azel-run",
             Kind::Campaign => ".azel-campaign",
             Kind::Sweep => ".azel-sweep",
+            Kind::Budget => ".azel-budget",
         }
     }
 
@@ -55,6 +58,7 @@ impl Kind {
             Kind::Run => "azel run",
             Kind::Campaign => "azel campaign",
             Kind::Sweep => "azel sweep",
+            Kind::Budget => "azel budget",
         }
     }
 }

@@ -19,6 +19,8 @@ mod identify;
 
 #[path = "cli/mission.rs"]
 mod mission;
+#[path = "cli/budget.rs"]
+mod budget;
 
 /// A temporary folder to work in (deleted on drop).
 struct Dir {
