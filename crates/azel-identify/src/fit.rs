@@ -154,11 +154,24 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
 
 /// Levenberg-Marquardt from `p0`; the covariance from the Jacobian at the optimum.
 pub(crate) fn levenberg_marquardt(problem: &impl Residuals, p0: &[f64]) -> Fit {
+    levenberg_marquardt_with(problem, p0, 100.0)
+}
+
+/// As [`levenberg_marquardt`] with MINPACK's initial step bound `factor` (its
+/// default 100; smaller keeps the first steps near `p0`).
+pub(crate) fn levenberg_marquardt_with(
+    problem: &impl Residuals,
+    p0: &[f64],
+    stepbound: f64,
+) -> Fit {
     let start = Problem {
         inner: problem,
         p: DVector::from_column_slice(p0),
     };
-    let (done, _report) = LevenbergMarquardt::new().with_patience(200).minimize(start);
+    let (done, _report) = LevenbergMarquardt::new()
+        .with_patience(200)
+        .with_stepbound(stepbound)
+        .minimize(start);
     let p = done.p.clone();
     let m = problem.len();
     let n = p.len();
@@ -173,6 +186,63 @@ pub(crate) fn levenberg_marquardt(problem: &impl Residuals, p0: &[f64]) -> Fit {
         dof,
         rms: (ssr / m.max(1) as f64).sqrt(),
     }
+}
+
+/// Standard errors robust to serially correlated residuals (Newey & West 1987):
+/// `C = (J^T J)^-1 S (J^T J)^-1` with
+/// `S = sum_l w_l sum_i (g_i g_{i+l}^T + g_{i+l} g_i^T) / (1 + [l = 0])`, the scores
+/// `g_i = r_i J_i` (row `i` of the Jacobian), Bartlett weights `w_l = 1 - l / (L + 1)`
+/// for lags `l <= L` within each group of consecutive residuals (`groups`: `(start,
+/// end)` rows; residuals of different groups are independent). With white
+/// residuals it equals `s^2 (J^T J)^-1` on average; a residual that a slightly
+/// wrong fixed parameter makes smooth (correlated over many samples) widens it.
+pub(crate) fn newey_west_std_errors(
+    problem: &impl Residuals,
+    p: &[f64],
+    groups: &[(usize, usize)],
+    lag: usize,
+) -> Vec<f64> {
+    let m = problem.len();
+    let n = p.len();
+    let mut r = vec![0.0; m];
+    let mut j = vec![0.0; m * n];
+    problem.eval(p, &mut r, Some(&mut j));
+    let jm = DMatrix::from_vec(m, n, j);
+    let Some(inv) = (jm.transpose() * &jm).try_inverse() else {
+        return vec![f64::INFINITY; n];
+    };
+    let mut sm = DMatrix::<f64>::zeros(n, n);
+    let g = |i: usize, c: usize| r[i] * jm[(i, c)];
+    for &(a, b) in groups {
+        for l in 0..=lag.min(b.saturating_sub(a + 1)) {
+            let w = 1.0 - l as f64 / (lag + 1) as f64;
+            let mut acc = DMatrix::<f64>::zeros(n, n);
+            for i in a..b - l {
+                for c in 0..n {
+                    let gc = g(i, c);
+                    for e in 0..n {
+                        acc[(c, e)] += gc * g(i + l, e);
+                    }
+                }
+            }
+            if l == 0 {
+                sm += acc * w;
+            } else {
+                sm += (&acc + acc.transpose()) * w;
+            }
+        }
+    }
+    let cov = &inv * sm * &inv;
+    (0..n)
+        .map(|c| {
+            let v = cov[(c, c)];
+            if v.is_finite() && v >= 0.0 {
+                v.sqrt()
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -14,11 +14,11 @@
 //!    `|v| > max(6 sigma_v, 1e-4 rad/s)`. A *sliding run* is a maximal stretch of
 //!    moving samples of one sign whose drive torque reached 0.9 of the breakaway
 //!    torque in that direction (presliding wiggles never do).
-//! 2. *Breakaway* (`F_s`): where the axis starts to move after 0.2 s at rest under
-//!    a ramping command (no jump in the last 0.1 s), the onset time is found by extrapolating the first
-//!    10 ms of rate linearly back to zero (static model: or the last sample whose
-//!    encoder reading is the one at rest, if earlier); `F_s` is the drive torque there, averaged
-//!    over the events of each direction (t interval over the events).
+//! 2. *Breakaway* (detection): where the axis starts to move after 0.2 s at rest
+//!    under a ramping command (no jump in the last 0.1 s). The torque there
+//!    starts the fits; it reads `F_s` late (the rate leaves the noise some
+//!    milliseconds after the onset) and, under LuGre, low (presliding creep
+//!    slips the axis below `F_s`).
 //! 3. *Steady friction curve* (`F_c`, `F_v`): plateaus of constant command at least
 //!    0.5 s long whose last 30 % slides at a settled speed give points
 //!    `(v, R K_tau u) = (v, F(v))`; a straight line per direction (linear regression)
@@ -28,17 +28,25 @@
 //!    needs no differentiated signal: the drive integral is exact for the held
 //!    command, the friction integral is the trapezoid of `F` at the measured rates.
 //!    Windows are 20 samples long and share no sample, so their rate noise is
-//!    independent. With `F_s` fixed at its breakaway value and `B` given, the
-//!    equation is linear in `J`, `F_c`, `F_v`: the linear solution at the best `B`
-//!    of a logarithmic grid (10 to 10^5 s/rad), with `F_c`, `F_v` from the steady
-//!    line where it exists, is the initial estimate; then Levenberg-Marquardt
-//!    refines `[J, F_v+, F_c+, ln B+, F_v-, F_c-, ln B-]` on all windows of all logs,
-//!    with the covariance `s^2 (J^T J)^-1` at the optimum and Student t quantiles.
-//! 5. *Presliding* (LuGre): in stretches without sliding, below breakaway, the
-//!    bristles follow the axis (`z ~ x - x_r`, valid while `sigma_0 |z| << F_s`),
-//!    so `J (v_e - v_s) + sigma_0 int (x - x_r) dt + sigma_1 (x_e - x_s) + int F_v v dt = int R K_tau u dt`
-//!    is linear in `sigma_0`, `sigma_1` and one offset `sigma_0 x_r` per stretch
-//!    (windows of 10 samples, encoder angle, `J` and `F_v` from step 4).
+//!    independent. With `F_s` fixed and `B` given, the equation is linear in `J`,
+//!    `F_c`, `F_v`: the linear solution at the best `B` of a logarithmic grid (10 to
+//!    10^5 s/rad), with `F_c`, `F_v` from the steady line where it exists, is the
+//!    initial estimate; then Levenberg-Marquardt refines
+//!    `[J, F_v+, F_c+, ln B+, F_v-, F_c-, ln B-]` on all windows of all logs, with the
+//!    covariance `s^2 (J^T J)^-1` at the optimum and Student t quantiles. Under
+//!    LuGre each run's first `6 F_s / sigma_0` of travel is left out (the bristles
+//!    cross over there and the friction is not yet the steady curve).
+//!    *Azimuth at several elevations:* the equation is that of the momentum,
+//!    `Delta(J_psi(theta) v)` with `J_psi = J + (I_xx2 - I_zz2)(sin^2 theta - m)`
+//!    (`m` the windows' mean `sin^2`); where `sin^2 theta` spans at least
+//!    [`SPLIT_MIN_SIN2_RANGE`], `I_xx2 - I_zz2` is an eighth parameter
+//!    ([`InertiaSplit`]).
+//! 5. *`F_s` by the model's own dynamics*, with step 4's values: static law, the
+//!    onset of each breakaway that best reproduces the logged rate
+//!    (module `breakaway`); LuGre, `F_s+-`, `sigma_0`, `sigma_1` and `B+-` by
+//!    output error on the breakaway ramps and the presliding stretches
+//!    (module `lugre`). Step 4 runs again at the new `F_s` (its `J`, `F_c`, `F_v`
+//!    are reported; under LuGre, `B` is the output error's).
 //!
 //! A parameter is *excited* when its relative confidence half-width is below 50 %
 //! (`B`, fitted as `ln B`: when its interval spans less than a factor 1.25 either way);
@@ -51,6 +59,7 @@ use serde::Serialize;
 use crate::IdentifyError;
 use crate::fit::{self, Residuals};
 use crate::log::{Log, RateSource};
+use crate::{breakaway, lugre};
 
 /// Which friction law to identify.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -94,7 +103,7 @@ pub struct Estimate {
 }
 
 impl Estimate {
-    fn from_se(value: f64, se: f64, dof: usize, level: f64) -> Self {
+    pub(crate) fn from_se(value: f64, se: f64, dof: usize, level: f64) -> Self {
         if !se.is_finite() || dof == 0 {
             return Estimate {
                 value,
@@ -116,11 +125,14 @@ impl Estimate {
         }
     }
 
-    /// For a parameter fitted as `ln p`: the interval is mapped through `exp`.
+    /// For `B`, fitted as `ln B` within `[0, 14]` (see `Sliding::friction_integral`).
     fn from_log_se(ln_value: f64, se: f64, dof: usize, level: f64) -> Self {
-        // The fit keeps ln B within [0, 14] (see `Sliding::friction_integral`).
-        // Excited: the interval spans less than a factor 1.25 either way.
-        let ln_value = ln_value.clamp(0.0, 14.0);
+        Self::from_ln_se(ln_value.clamp(0.0, 14.0), se, dof, level)
+    }
+
+    /// For a parameter fitted as `ln p`: the interval is mapped through `exp`.
+    /// Excited: the interval spans less than a factor 1.25 either way.
+    fn from_ln_se(ln_value: f64, se: f64, dof: usize, level: f64) -> Self {
         let value = ln_value.exp();
         if !se.is_finite() || dof == 0 {
             return Estimate::from_se(value, f64::INFINITY, 0, level);
@@ -185,6 +197,34 @@ pub struct Breakaway {
     pub t_s: f64,
     /// Signed drive torque at the onset, N m.
     pub torque_nm: f64,
+    /// Index of the log among the axis's logs.
+    #[serde(skip)]
+    pub(crate) log_index: usize,
+    /// Sample index of the detected motion (the first moving sample).
+    #[serde(skip)]
+    pub(crate) detected: usize,
+}
+
+/// The azimuth inertia split into the parts of eq. (2),
+/// `J_psi(theta) = (I_zz1 + I_zz2) + (I_xx2 - I_zz2) sin^2 theta`.
+///
+/// Eq. (2) holds `I_zz1` and `I_zz2` only as their sum (in `J_psi`; the coupling
+/// terms hold `I_xx2 - I_zz2`), so no log separates them: what logs at several
+/// elevations determine is the sum and the difference. The written plant keeps
+/// the nominal `I_zz2` and takes `I_zz1`, `I_xx2` from them; it moves exactly as
+/// any other split with the same sum and difference.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InertiaSplit {
+    /// Whether the difference was determined (the logs' elevation varied enough).
+    pub identifiable: bool,
+    /// Why (or why not), for the reader.
+    pub reason: String,
+    /// `sin^2 theta` over the sliding windows, `[min, max]`.
+    pub sin2_elevation_range: [f64; 2],
+    /// `I_zz1 + I_zz2`, the azimuth inertia at zero elevation, kg m^2.
+    pub izz1_plus_izz2_kg_m2: Option<Estimate>,
+    /// `I_xx2 - I_zz2`, kg m^2.
+    pub ixx2_minus_izz2_kg_m2: Option<Estimate>,
 }
 
 /// Everything identified about one axis.
@@ -194,8 +234,11 @@ pub struct AxisIdentification {
     pub axis: &'static str,
     /// Effective inertia at the logged elevation, kg m^2.
     pub inertia_kg_m2: Estimate,
-    /// The mean elevation of the logs, rad (the azimuth inertia depends on it).
+    /// The mean elevation of the logs, rad (the azimuth inertia depends on it;
+    /// with a split, the elevation whose `sin^2` is the windows' mean).
     pub at_elevation_rad: f64,
+    /// The azimuth's inertia split (azimuth only).
+    pub inertia_split: Option<InertiaSplit>,
     /// Positive direction.
     pub positive: SideEstimate,
     /// Negative direction (magnitudes).
@@ -216,8 +259,8 @@ pub struct AxisIdentification {
     pub sliding_windows: usize,
     /// RMS window residual of the sliding fit, N m s.
     pub sliding_residual_rms_nm_s: f64,
-    /// Windows in the presliding fit.
-    pub presliding_windows: usize,
+    /// Samples of presliding stretches in the LuGre output-error fit.
+    pub presliding_samples: usize,
     /// Where the rate came from, per log.
     pub rate_sources: Vec<RateSource>,
 }
@@ -227,6 +270,9 @@ pub(crate) struct AxisData<'a> {
     pub log: &'a Log,
     pub t: &'a [f64],
     pub torque: Vec<f64>,
+    pub command_v: &'a [f64],
+    /// The log's elevation angle when this is the azimuth (its inertia depends on it).
+    pub elevation: Option<&'a [f64]>,
     pub x: &'a [f64],
     pub v: &'a [f64],
 }
@@ -243,10 +289,29 @@ struct Window {
     drive: f64,
     /// `v_e - v_s`, rad/s.
     dv: f64,
+    /// `sin^2(theta)` at the window's start and end (azimuth; 0 for elevation).
+    s2: [f64; 2],
+    /// `(sin^2 theta_e - m) v_e - (sin^2 theta_s - m) v_s` with `m` the mean of
+    /// `sin^2 theta` over the windows: the azimuth momentum's elevation part per
+    /// unit `I_xx2 - I_zz2`, rad/s.
+    dm: f64,
 }
 
 const WINDOW: usize = 20;
-const PRESLIDING_WINDOW: usize = 10;
+/// The range of `sin^2 theta` over the azimuth's sliding windows from which the
+/// elevation part of its inertia is fitted (0.1: e.g. logs at 0 and 0.33 rad).
+pub const SPLIT_MIN_SIN2_RANGE: f64 = 0.1;
+
+/// What the sliding fit says about the azimuth inertia's dependence on elevation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SplitFit {
+    /// `sin^2 theta` range over the windows.
+    sin2: [f64; 2],
+    /// Its mean.
+    mean_sin2: f64,
+    /// `I_xx2 - I_zz2`: estimate, standard error, dof (when fitted).
+    difference: Option<(f64, f64, usize)>,
+}
 
 fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
@@ -311,6 +376,12 @@ fn axis_data<'a>(
                 .iter()
                 .map(|u| drive.axis_torque_per_volt() * u)
                 .collect(),
+            command_v: &s.command_v,
+            elevation: if axis == 0 {
+                log.axes[1].as_ref().map(|e| e.angle_rad.as_slice())
+            } else {
+                None
+            },
             x: &s.angle_rad,
             v: &s.rate_rad_s,
         });
@@ -360,9 +431,10 @@ fn identify_axis(
     let noise = median(diffs) / (0.6745 * std::f64::consts::SQRT_2);
     let thr = (6.0 * noise).max(1e-4);
 
-    // 2. Breakaways.
-    let breakaways = find_breakaways(&data, thr, opts.model == Model::Static);
-    let mut fs_est = [Estimate::from_se(0.0, f64::INFINITY, 0, opts.confidence); 2];
+    // 2. Breakaways (detected; refined in step 4).
+    let mut breakaways = find_breakaways(&data, thr, opts.model == Model::Static);
+    let lvl = opts.confidence;
+    let mut fs_detected = [0.0; 2];
     for (i, sign) in [1.0, -1.0].into_iter().enumerate() {
         let vals: Vec<f64> = breakaways
             .iter()
@@ -379,20 +451,246 @@ fn identify_axis(
                 "breakaway",
             ));
         }
-        let n = vals.len();
-        let mean = vals.iter().sum::<f64>() / n as f64;
-        let se = if n > 1 {
-            (vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64 / n as f64)
-                .sqrt()
-        } else {
-            f64::INFINITY
-        };
-        fs_est[i] = Estimate::from_se(mean, se, n - 1, opts.confidence);
+        fs_detected[i] = vals.iter().sum::<f64>() / vals.len() as f64;
     }
-    let fs = [fs_est[0].value, fs_est[1].value];
 
-    // Sliding runs and windows.
-    let windows = sliding_windows(&data, thr, fs);
+    // 3. Steady points and the line per direction.
+    let steady_points = steady_points(&data, thr);
+    let init = steady_lines(&steady_points);
+    // LuGre's presliding creep can pass the motion threshold below F_c (where no
+    // steady sliding exists): the sliding fit's first pass starts at no less
+    // than 1.05 F_c of the steady line.
+    if opts.model == Model::Lugre {
+        for (fs, line) in fs_detected.iter_mut().zip(&init) {
+            if line[0].is_finite() {
+                *fs = fs.max(1.05 * line[0]);
+            }
+        }
+    }
+
+    // 4. The sliding fit at the detected F_s; F_s (and LuGre's sigma_0, sigma_1)
+    // by the model's own dynamics with the sliding fit's J, F_c, F_v, B; the
+    // sliding fit again at that F_s.
+    // LuGre: each run's first 6 g / sigma_0 of travel (three times the bristles'
+    // crossing) is left out, at the nominal sigma_0 first, then at the fitted one.
+    let skip = |fs: [f64; 2], sigma0: f64| match opts.model {
+        Model::Static => 0.0,
+        Model::Lugre => 6.0 * fs[0].max(fs[1]) / sigma0,
+    };
+    let sigma0_nominal = opts.nominal.axes()[axis].friction.lugre.sigma0_nm_per_rad;
+    let (_, mut f0, mut split0) = sliding_fit(
+        &data,
+        axis,
+        thr,
+        fs_detected,
+        &init,
+        skip(fs_detected, sigma0_nominal),
+    )?;
+    // A detected F_s below the fitted F_c (LuGre creep where the steady line had
+    // too few points to catch it): once more at 1.3 F_c.
+    let fc0 = [f0.params[2], f0.params[5]];
+    if opts.model == Model::Lugre && (0..2).any(|i| fs_detected[i] < 1.02 * fc0[i]) {
+        for i in 0..2 {
+            fs_detected[i] = fs_detected[i].max(1.3 * fc0[i]);
+        }
+        (_, f0, split0) = sliding_fit(
+            &data,
+            axis,
+            thr,
+            fs_detected,
+            &init,
+            skip(fs_detected, sigma0_nominal),
+        )?;
+    }
+    let plant0 = axis_plant(
+        &opts.nominal,
+        axis,
+        at_elevation_rad,
+        &f0.params,
+        fs_detected,
+        None,
+        split0.mean_sin2,
+    );
+    let (fs_est, sigma) = match opts.model {
+        Model::Static => {
+            let mut onsets = [Vec::new(), Vec::new()];
+            for b in &mut breakaways {
+                let sign = b.torque_nm.signum();
+                let d = &data[b.log_index];
+                let ln_b_se = f0.std_errors[if sign > 0.0 { 3 } else { 6 }];
+                let located = breakaway::locate(&plant0, axis, d, b.detected, sign, ln_b_se, lvl);
+                if let Some(o) = located {
+                    b.t_s = d.t[o.index];
+                    b.torque_nm = o.torque_nm;
+                    onsets[usize::from(sign < 0.0)].push(o);
+                }
+            }
+            let fs_est = [0, 1].map(|i| {
+                breakaway::combine(&onsets[i], lvl).unwrap_or(Estimate::from_se(
+                    fs_detected[i],
+                    f64::INFINITY,
+                    0,
+                    lvl,
+                ))
+            });
+            (fs_est, None)
+        }
+        Model::Lugre => {
+            let (fs_est, s0, s1, b, samples) = lugre_fit(
+                &data,
+                axis,
+                thr,
+                &plant0,
+                fs_detected,
+                &f0.params,
+                &breakaways,
+                lvl,
+            )?;
+            (fs_est, Some((s0, s1, b, samples)))
+        }
+    };
+    let fs = [fs_est[0].value, fs_est[1].value];
+    let sigma0_fitted = sigma.map_or(sigma0_nominal, |s| s.0.value);
+    let (windows, f, split) = sliding_fit(&data, axis, thr, fs, &init, skip(fs, sigma0_fitted))?;
+    let est = |i: usize| Estimate::from_se(f.params[i], f.std_errors[i], f.dof, lvl);
+    let est_b = |i: usize| Estimate::from_log_se(f.params[i], f.std_errors[i], f.dof, lvl);
+    // LuGre: B from the output-error fit (the model's own dynamics).
+    let b_est = |i: usize| sigma.map_or(est_b(3 + 3 * i), |s| s.2[i]);
+    let positive = SideEstimate {
+        viscous_nm_s_per_rad: est(1),
+        coulomb_nm: est(2),
+        static_nm: fs_est[0],
+        stribeck_s_per_rad: b_est(0),
+    };
+    let negative = SideEstimate {
+        viscous_nm_s_per_rad: est(4),
+        coulomb_nm: est(5),
+        static_nm: fs_est[1],
+        stribeck_s_per_rad: b_est(1),
+    };
+    let inertia = est(0);
+    let (inertia_split, at_elevation_rad) = if axis == 0 {
+        let (split, at) = inertia_split(&split, &inertia, lvl);
+        (Some(split), at.unwrap_or(at_elevation_rad))
+    } else {
+        (None, at_elevation_rad)
+    };
+    let (sigma0, sigma1, presliding_samples) = match sigma {
+        Some((s0, s1, _, n)) => (Some(s0), Some(s1), n),
+        None => (None, None, 0),
+    };
+    Ok(AxisIdentification {
+        axis: AXIS_NAMES[axis],
+        inertia_kg_m2: inertia,
+        at_elevation_rad,
+        inertia_split,
+        positive,
+        negative,
+        sigma0_nm_per_rad: sigma0,
+        sigma1_nm_s_per_rad: sigma1,
+        steady_points,
+        breakaways,
+        rate_noise_rad_s: noise,
+        moving_threshold_rad_s: thr,
+        sliding_windows: windows.len(),
+        sliding_residual_rms_nm_s: f.rms,
+        presliding_samples,
+        rate_sources: data
+            .iter()
+            .filter_map(|d| d.log.axes[axis].as_ref().map(|s| s.rate_source))
+            .collect(),
+    })
+}
+
+/// The azimuth's [`InertiaSplit`] from the sliding fit, and the elevation its
+/// effective inertia is at when split.
+fn inertia_split(s: &SplitFit, j: &Estimate, level: f64) -> (InertiaSplit, Option<f64>) {
+    let [lo, hi] = s.sin2;
+    let range = format!("sin^2(elevation) over the sliding windows spans {lo:.3} to {hi:.3}");
+    let not = |reason: String| InertiaSplit {
+        identifiable: false,
+        reason,
+        sin2_elevation_range: s.sin2,
+        izz1_plus_izz2_kg_m2: None,
+        ixx2_minus_izz2_kg_m2: None,
+    };
+    let Some((d, se_d, dof)) = s.difference else {
+        return (
+            not(format!(
+                "{range}, less than {SPLIT_MIN_SIN2_RANGE}: only the effective inertia at the \
+                 logged elevation is determined; log the azimuth experiments at two \
+                 elevations or more (e.g. 0 and 0.8 rad) to split it"
+            )),
+            None,
+        );
+    };
+    let diff = Estimate::from_se(d, se_d, dof, level);
+    // J at the mean sin^2 is the fitted J; the sum at zero elevation is
+    // J - D mean (the centred regressor leaves the two nearly uncorrelated).
+    let se_sum = j.std_error.map_or(f64::INFINITY, |se| {
+        (se * se + (s.mean_sin2 * se_d).powi(2)).sqrt()
+    });
+    let sum = Estimate::from_se(j.value - d * s.mean_sin2, se_sum, dof, level);
+    let at = s.mean_sin2.clamp(0.0, 1.0).sqrt().asin();
+    let identifiable = diff.low.zip(diff.high).is_some_and(|(l, h)| {
+        let scale = sum.value.abs().max(d.abs());
+        h - l < 0.2 * scale
+    });
+    let reason = if identifiable {
+        format!(
+            "{range}: eq. (2) determines I_zz1 + I_zz2 and I_xx2 - I_zz2 (and I_yy2, from the \
+             elevation axis); it holds I_zz1 and I_zz2 only as their sum, so the written plant \
+             keeps the nominal I_zz2"
+        )
+    } else {
+        format!(
+            "{range}, but I_xx2 - I_zz2 is not determined (its interval is wider than 20 % of \
+             the inertia): log the azimuth experiments at elevations further apart"
+        )
+    };
+    (
+        InertiaSplit {
+            identifiable,
+            reason,
+            sin2_elevation_range: s.sin2,
+            izz1_plus_izz2_kg_m2: Some(sum),
+            ixx2_minus_izz2_kg_m2: Some(diff),
+        },
+        Some(at),
+    )
+}
+
+/// Step 3's straight line per direction, `[side][F_c, F_v]` (`NAN` with fewer than
+/// two points in a direction).
+fn steady_lines(points: &[SteadyPoint]) -> [[f64; 2]; 2] {
+    let mut init = [[f64::NAN; 2]; 2];
+    for (i, sign) in [1.0, -1.0].into_iter().enumerate() {
+        let pts: Vec<&SteadyPoint> = points
+            .iter()
+            .filter(|p| p.rate_rad_s * sign > 0.0)
+            .collect();
+        if pts.len() >= 2 {
+            let mut a = vec![1.0; pts.len()];
+            a.extend(pts.iter().map(|p| p.rate_rad_s.abs()));
+            let b: Vec<f64> = pts.iter().map(|p| p.torque_nm.abs()).collect();
+            let f = fit::linear(&a, &b, 2);
+            init[i] = [f.params[0], f.params[1]];
+        }
+    }
+    init
+}
+
+/// Step 4: the sliding windows at `F_s = fs` and the Levenberg-Marquardt fit of
+/// `[J, F_v+, F_c+, ln B+, F_v-, F_c-, ln B-]` on them.
+fn sliding_fit(
+    data: &[AxisData<'_>],
+    axis: usize,
+    thr: f64,
+    fs: [f64; 2],
+    init: &[[f64; 2]; 2],
+    skip_rad: f64,
+) -> Result<(Vec<Window>, fit::Fit, SplitFit), IdentifyError> {
+    let mut windows = sliding_windows(data, thr, fs, skip_rad);
     for (sign, name) in [(1.0, "positive"), (-1.0, "negative")] {
         let n = windows.iter().filter(|w| w.sign == sign).count();
         if n < 10 {
@@ -405,31 +703,29 @@ fn identify_axis(
             ));
         }
     }
-
-    // 3. Steady points and the line per direction.
-    let steady_points = steady_points(&data, thr);
-    let mut init = [[0.0; 2]; 2]; // [side][F_c, F_v]
-    for (i, sign) in [1.0, -1.0].into_iter().enumerate() {
-        let pts: Vec<&SteadyPoint> = steady_points
-            .iter()
-            .filter(|p| p.rate_rad_s * sign > 0.0)
-            .collect();
-        init[i] = if pts.len() >= 2 {
-            let mut a = vec![1.0; pts.len()];
-            a.extend(pts.iter().map(|p| p.rate_rad_s.abs()));
-            let b: Vec<f64> = pts.iter().map(|p| p.torque_nm.abs()).collect();
-            let f = fit::linear(&a, &b, 2);
-            [f.params[0], f.params[1]]
-        } else {
-            [f64::NAN; 2]
-        };
+    // Elevation varied enough (sin^2 theta over the windows spans at least
+    // SPLIT_MIN_SIN2_RANGE): the azimuth inertia's elevation part is fitted too.
+    let (lo, hi) = windows
+        .iter()
+        .flat_map(|w| w.s2)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    let split = axis == 0 && hi - lo >= SPLIT_MIN_SIN2_RANGE;
+    let mean_s2 = windows
+        .iter()
+        .map(|w| 0.5 * (w.s2[0] + w.s2[1]))
+        .sum::<f64>()
+        / windows.len().max(1) as f64;
+    for w in &mut windows {
+        let d = &data[w.log];
+        w.dm = (w.s2[1] - mean_s2) * d.v[w.end] - (w.s2[0] - mean_s2) * d.v[w.start];
     }
-
-    // 4. The sliding fit.
     let problem = Sliding {
-        data: &data,
+        data,
         windows: &windows,
         fs,
+        split,
     };
     // Initial values: for each B of a logarithmic grid (10 to 10^5 s/rad, both
     // directions alike) the integral equation is linear in (J, F_c+-, F_v+-);
@@ -445,6 +741,9 @@ fn identify_axis(
         }
     }
     let mut p0 = best.1;
+    if split {
+        p0.push(0.0);
+    }
     for (i, side) in init.iter().enumerate() {
         if side[0].is_finite() {
             p0[2 + 3 * i] = side[0];
@@ -452,73 +751,242 @@ fn identify_axis(
         }
     }
     let f = fit::levenberg_marquardt(&problem, &p0);
-    let lvl = opts.confidence;
-    let est = |i: usize| Estimate::from_se(f.params[i], f.std_errors[i], f.dof, lvl);
-    let est_b = |i: usize| Estimate::from_log_se(f.params[i], f.std_errors[i], f.dof, lvl);
-    let positive = SideEstimate {
-        viscous_nm_s_per_rad: est(1),
-        coulomb_nm: est(2),
-        static_nm: fs_est[0],
-        stribeck_s_per_rad: est_b(3),
+    let split = SplitFit {
+        sin2: [lo, hi],
+        mean_sin2: mean_s2,
+        difference: split.then(|| (f.params[7], f.std_errors[7], f.dof)),
     };
-    let negative = SideEstimate {
-        viscous_nm_s_per_rad: est(4),
-        coulomb_nm: est(5),
-        static_nm: fs_est[1],
-        stribeck_s_per_rad: est_b(6),
-    };
-    let inertia = est(0);
+    Ok((windows, f, split))
+}
 
-    // 5. Presliding.
-    let (sigma0, sigma1, presliding_windows) = if opts.model == Model::Lugre {
-        let (s0, s1, n) = presliding(
-            &data,
-            thr,
-            fs,
-            inertia.value,
-            [
-                positive.viscous_nm_s_per_rad.value,
-                negative.viscous_nm_s_per_rad.value,
-            ],
-            lvl,
-        )
-        .ok_or_else(|| {
-            not_excited(
-                axis,
-                "no presliding motion below breakaway (LuGre sigma_0, sigma_1)",
-                "presliding",
-            )
-        })?;
-        (Some(s0), Some(s1), n)
-    } else {
-        (None, None, 0)
+/// The nominal plant with one axis's sliding-fit values `p` (step 4's layout),
+/// `F_s = fs` and, if given, LuGre's `(sigma_0, sigma_1)`.
+fn axis_plant(
+    nominal: &PlatformParams,
+    axis: usize,
+    at_elevation_rad: f64,
+    p: &[f64],
+    fs: [f64; 2],
+    sigma: Option<(f64, f64)>,
+    mean_sin2: f64,
+) -> PlatformParams {
+    let side = |o: usize, fs: f64| StribeckSide {
+        viscous_nm_s_per_rad: p[1 + o],
+        coulomb_nm: p[2 + o],
+        static_nm: fs.max(p[2 + o]),
+        stribeck_s_per_rad: p[3 + o].clamp(0.0, 14.0).exp(),
     };
-    Ok(AxisIdentification {
-        axis: AXIS_NAMES[axis],
-        inertia_kg_m2: inertia,
+    let mut q = *nominal;
+    set_axis(
+        &mut q,
+        axis,
+        p[0],
         at_elevation_rad,
-        positive,
-        negative,
-        sigma0_nm_per_rad: sigma0,
-        sigma1_nm_s_per_rad: sigma1,
-        steady_points,
-        breakaways,
-        rate_noise_rad_s: noise,
-        moving_threshold_rad_s: thr,
-        sliding_windows: windows.len(),
-        sliding_residual_rms_nm_s: f.rms,
-        presliding_windows,
-        rate_sources: data
-            .iter()
-            .filter_map(|d| d.log.axes[axis].as_ref().map(|s| s.rate_source))
-            .collect(),
-    })
+        [side(0, fs[0]), side(3, fs[1])],
+        sigma,
+        // Fitted around the windows' mean sin^2: the sum at zero elevation.
+        p.get(7).map(|d| (p[0] - d * mean_sin2, *d)),
+    );
+    q
+}
+
+/// Sets one axis's inertia (see [`identified_plant`]), friction sides and LuGre
+/// parameters in `p`.
+fn set_axis(
+    p: &mut PlatformParams,
+    axis: usize,
+    j: f64,
+    at_elevation_rad: f64,
+    sides: [StribeckSide; 2],
+    sigma: Option<(f64, f64)>,
+    split: Option<(f64, f64)>,
+) {
+    let ax = if axis == 0 {
+        &mut p.azimuth
+    } else {
+        &mut p.elevation
+    };
+    ax.friction.positive = sides[0];
+    ax.friction.negative = sides[1];
+    if let Some((s0, s1)) = sigma {
+        ax.friction.lugre.sigma0_nm_per_rad = s0;
+        ax.friction.lugre.sigma1_nm_s_per_rad = s1.max(0.0);
+    }
+    if let (0, Some((sum, diff))) = (axis, split) {
+        // I_zz2 nominal if that keeps every part positive, else the middle of
+        // the range that does.
+        let i = &mut p.inertia;
+        let (lo, hi) = ((-diff).max(0.0), sum);
+        if !(lo < i.izz2_kg_m2 && i.izz2_kg_m2 < hi) && lo < hi {
+            i.izz2_kg_m2 = 0.5 * (lo + hi);
+        }
+        i.izz1_kg_m2 = sum - i.izz2_kg_m2;
+        i.ixx2_kg_m2 = diff + i.izz2_kg_m2;
+    } else if axis == 0 {
+        let i = &mut p.inertia;
+        let (s, c) = at_elevation_rad.sin_cos();
+        let rest = i.ixx2_kg_m2 * s * s + i.izz2_kg_m2 * c * c;
+        if j - rest > 0.05 * j {
+            i.izz1_kg_m2 = j - rest;
+        } else {
+            let k = j / i.azimuth_kg_m2(at_elevation_rad);
+            i.izz1_kg_m2 *= k;
+            i.ixx2_kg_m2 *= k;
+            i.izz2_kg_m2 *= k;
+        }
+    } else {
+        p.inertia.iyy2_kg_m2 = j;
+    }
+}
+
+/// LuGre's `F_s+-`, `sigma_0`, `sigma_1`, `B+-` by output error
+/// (module `lugre`): `(F_s, sigma_0, sigma_1, B, presliding samples)`.
+#[allow(clippy::too_many_arguments)] // the fit's inputs, each used once
+fn lugre_fit(
+    data: &[AxisData<'_>],
+    axis: usize,
+    thr: f64,
+    plant: &PlatformParams,
+    fs: [f64; 2],
+    sliding: &[f64],
+    breakaways: &[Breakaway],
+    level: f64,
+) -> Result<LugreFit, IdentifyError> {
+    let j = sliding[0];
+    let stretches = lugre_stretches(data, thr, fs, breakaways);
+    let presliding_samples: usize = stretches
+        .iter()
+        .filter(|s| s.presliding)
+        .map(|s| s.to - s.from)
+        .sum();
+    if presliding_samples < 500 {
+        return Err(not_excited(
+            axis,
+            "no presliding stretch (at least 1 s below breakaway, starting from rest) for LuGre sigma_0, sigma_1",
+            "presliding",
+        ));
+    }
+    let problem = lugre::OutputError {
+        data,
+        stretches: &stretches,
+        axis,
+        plant: *plant,
+        inertia_kg_m2: j,
+    };
+    let fc = [sliding[2], sliding[5]];
+    let excess = |i: usize| (fs[i] - fc[i]).max(0.02 * fs[i]).ln();
+    let mut p0 = vec![
+        excess(0),
+        excess(1),
+        0.0,
+        0.0,
+        sliding[3].clamp(0.0, 14.0),
+        sliding[6].clamp(0.0, 14.0),
+    ];
+    let [a, b] = problem.scan_sigma0(&p0, |s| s.presliding);
+    p0[2] = a;
+    p0[3] = b;
+    p0[0] = problem.scan_fs(&p0, 0);
+    p0[1] = problem.scan_fs(&p0, 1);
+    let f = problem.fit(&p0);
+    // F_s = F_c + exp(q): the interval of exp(q) shifted by F_c (whose own
+    // uncertainty, a fraction of a percent, is left out).
+    let fs_est = |i: usize| {
+        let e = Estimate::from_ln_se(f.params[i], f.std_errors[i], f.dof, level);
+        let value = fc[i] + e.value;
+        let low = e.low.map(|l| fc[i] + l);
+        let high = e.high.map(|h| fc[i] + h);
+        Estimate {
+            value,
+            low,
+            high,
+            excited: low.zip(high).is_some_and(|(l, h)| h - l < value),
+            ..e
+        }
+    };
+    let ln_est = |i: usize| Estimate::from_ln_se(f.params[i], f.std_errors[i], f.dof, level);
+    Ok((
+        [fs_est(0), fs_est(1)],
+        ln_est(2),
+        ln_est(3),
+        [ln_est(4), ln_est(5)],
+        presliding_samples,
+    ))
+}
+
+/// What [`lugre_fit`] returns: `(F_s+-, sigma_0, sigma_1, B+-, presliding samples)`.
+type LugreFit = ([Estimate; 2], Estimate, Estimate, [Estimate; 2], usize);
+
+/// The stretches of the LuGre output-error fit, each starting at rest with no
+/// command: every breakaway ramp from its start to 0.25 s past the detected
+/// motion, and every stretch of commands below 0.7 `F_s` (nonzero, at least 1 s)
+/// after at least 0.5 s at rest under no command.
+fn lugre_stretches(
+    data: &[AxisData<'_>],
+    thr: f64,
+    fs: [f64; 2],
+    breakaways: &[Breakaway],
+) -> Vec<lugre::Stretch> {
+    let mut out = Vec::new();
+    for b in breakaways {
+        let d = &data[b.log_index];
+        let k = b.detected;
+        let sign = b.torque_nm.signum();
+        let dt = (d.t[d.t.len() - 1] - d.t[0]) / (d.t.len() - 1) as f64;
+        let longest = (2.0 / dt) as usize;
+        let mut i = k;
+        while i > 0 && d.torque[i] * sign > 0.0 && k - i < longest {
+            i -= 1;
+        }
+        if d.torque[i] != 0.0 {
+            continue;
+        }
+        out.push(lugre::Stretch {
+            log: b.log_index,
+            from: i,
+            to: (k + (0.25 / dt).round() as usize).min(d.t.len()),
+            presliding: false,
+            sign,
+        });
+    }
+    let fs_min = fs[0].min(fs[1]);
+    for (li, d) in data.iter().enumerate() {
+        let n = d.t.len();
+        let dt = (d.t[n - 1] - d.t[0]) / (n - 1) as f64;
+        let rest = (0.5 / dt).round() as usize;
+        let ok = |i: usize| d.torque[i].abs() < 0.7 * fs_min && d.torque[i] != 0.0;
+        let mut k = 0;
+        while k < n {
+            if !ok(k) {
+                k += 1;
+                continue;
+            }
+            let s = k;
+            while k < n && ok(k) {
+                k += 1;
+            }
+            if d.t[k - 1] - d.t[s] < 1.0 || s < rest + 1 {
+                continue;
+            }
+            let at_rest = (s - 1 - rest..s).all(|i| d.torque[i] == 0.0 && d.v[i].abs() <= thr);
+            if at_rest {
+                out.push(lugre::Stretch {
+                    log: li,
+                    from: s - 1,
+                    to: k,
+                    presliding: true,
+                    sign: 0.0,
+                });
+            }
+        }
+    }
+    out
 }
 
 /// Step 2: breakaways from rest under slowly ramping commands.
 fn find_breakaways(data: &[AxisData<'_>], thr: f64, use_encoder: bool) -> Vec<Breakaway> {
     let mut out = Vec::new();
-    for d in data {
+    for (li, d) in data.iter().enumerate() {
         let n = d.t.len();
         let dt = (d.t[n - 1] - d.t[0]) / (n - 1) as f64;
         let rest = (0.2 / dt).round() as usize;
@@ -585,6 +1053,8 @@ fn find_breakaways(data: &[AxisData<'_>], thr: f64, use_encoder: bool) -> Vec<Br
                 log: d.log.name.clone(),
                 t_s: t0,
                 torque_nm: d.torque[j],
+                log_index: li,
+                detected: k,
             });
         }
     }
@@ -592,7 +1062,12 @@ fn find_breakaways(data: &[AxisData<'_>], thr: f64, use_encoder: bool) -> Vec<Br
 }
 
 /// Sliding runs cut into windows (module doc, steps 1 and 4).
-fn sliding_windows(data: &[AxisData<'_>], thr: f64, fs: [f64; 2]) -> Vec<Window> {
+///
+/// `skip_rad`: each run's first stretch of travel left out (LuGre: the bristles
+/// cross from one side's deflection to the other's after a reversal or a
+/// breakaway, `2 g / sigma_0`, while the friction is far from the steady curve;
+/// 0 for the static law, whose friction is the curve at once).
+fn sliding_windows(data: &[AxisData<'_>], thr: f64, fs: [f64; 2], skip_rad: f64) -> Vec<Window> {
     let mut out = Vec::new();
     for (li, d) in data.iter().enumerate() {
         let n = d.t.len();
@@ -615,6 +1090,11 @@ fn sliding_windows(data: &[AxisData<'_>], thr: f64, fs: [f64; 2]) -> Vec<Window>
                 continue;
             }
             let mut s = start;
+            let mut travel = 0.0;
+            while s + 1 < end && travel < skip_rad {
+                travel += 0.5 * (d.v[s].abs() + d.v[s + 1].abs()) * (d.t[s + 1] - d.t[s]);
+                s += 1;
+            }
             while s + 5 <= end {
                 let e = (s + WINDOW).min(end) - 1; // inclusive end sample
                 let drive: f64 = (s..e).map(|i| d.torque[i] * (d.t[i + 1] - d.t[i])).sum();
@@ -625,6 +1105,10 @@ fn sliding_windows(data: &[AxisData<'_>], thr: f64, fs: [f64; 2]) -> Vec<Window>
                     sign,
                     drive,
                     dv: d.v[e] - d.v[s],
+                    s2: d
+                        .elevation
+                        .map_or([0.0; 2], |el| [el[s].sin().powi(2), el[e].sin().powi(2)]),
+                    dm: 0.0,
                 });
                 s = e + 1;
             }
@@ -675,6 +1159,8 @@ struct Sliding<'a, 'b> {
     data: &'a [AxisData<'b>],
     windows: &'a [Window],
     fs: [f64; 2],
+    /// Whether `p[7] = I_xx2 - I_zz2` is fitted (azimuth, elevation varied).
+    split: bool,
 }
 
 impl Sliding<'_, '_> {
@@ -755,6 +1241,9 @@ impl Residuals for Sliding<'_, '_> {
                 for (i, w) in self.windows.iter().enumerate() {
                     let (f, _) = self.friction_integral(w, p);
                     r[i] = p[0] * w.dv + f - w.drive;
+                    if self.split {
+                        r[i] += p[7] * w.dm;
+                    }
                 }
             }
             Some(j) => {
@@ -762,6 +1251,10 @@ impl Residuals for Sliding<'_, '_> {
                 for (i, w) in self.windows.iter().enumerate() {
                     let (f, g) = self.friction_integral(w, p);
                     r[i] = p[0] * w.dv + f - w.drive;
+                    if self.split {
+                        r[i] += p[7] * w.dm;
+                        j[7 * m + i] = w.dm;
+                    }
                     let o = if w.sign > 0.0 { 1 } else { 4 };
                     j[i] = w.dv;
                     for (c, gc) in g.iter().enumerate() {
@@ -771,92 +1264,6 @@ impl Residuals for Sliding<'_, '_> {
             }
         }
     }
-}
-
-/// Step 5: LuGre presliding, linear least squares. Returns `(sigma_0, sigma_1, windows)`.
-fn presliding(
-    data: &[AxisData<'_>],
-    thr: f64,
-    fs: [f64; 2],
-    j: f64,
-    fv: [f64; 2],
-    level: f64,
-) -> Option<(Estimate, Estimate, usize)> {
-    // Stretches: no sample near sliding (|v| <= thr or torque below 0.7 F_s), the
-    // command below 0.7 F_s, the command moving, at least 1 s.
-    struct Row {
-        stretch: usize,
-        a: [f64; 2],
-        len_s: f64,
-        b: f64,
-    }
-    let mut rows = Vec::new();
-    let mut stretches = 0;
-    let fs_min = fs[0].min(fs[1]);
-    for d in data {
-        let n = d.t.len();
-        let ok = |i: usize| d.torque[i].abs() < 0.7 * fs_min && d.torque[i] != 0.0;
-        let mut k = 0;
-        while k < n {
-            if !ok(k) {
-                k += 1;
-                continue;
-            }
-            let s = k;
-            while k < n && ok(k) {
-                k += 1;
-            }
-            let e = k;
-            if d.t[e - 1] - d.t[s] < 1.0 {
-                continue;
-            }
-            // Excited: the rate leaves the noise.
-            if !d.v[s..e].iter().any(|v| v.abs() > thr) {
-                continue;
-            }
-            let id = stretches;
-            stretches += 1;
-            let mut w = s;
-            while w + PRESLIDING_WINDOW < e {
-                let end = w + PRESLIDING_WINDOW;
-                let (mut ix, mut ifv, mut drive) = (0.0, 0.0, 0.0);
-                for i in w..end {
-                    let h = d.t[i + 1] - d.t[i];
-                    ix += 0.5 * h * (d.x[i] + d.x[i + 1]);
-                    let fvv = |v: f64| if v >= 0.0 { fv[0] * v } else { fv[1] * v };
-                    ifv += 0.5 * h * (fvv(d.v[i]) + fvv(d.v[i + 1]));
-                    drive += h * d.torque[i];
-                }
-                rows.push(Row {
-                    stretch: id,
-                    a: [ix, d.x[end] - d.x[w]],
-                    len_s: d.t[end] - d.t[w],
-                    b: drive - j * (d.v[end] - d.v[w]) - ifv,
-                });
-                w = end + 1;
-            }
-        }
-    }
-    if stretches == 0 || rows.len() < 20 {
-        return None;
-    }
-    // Columns: sigma_0, sigma_1, then -sigma_0 x_r per stretch.
-    let m = rows.len();
-    let n = 2 + stretches;
-    let mut a = vec![0.0; m * n];
-    let mut b = vec![0.0; m];
-    for (i, r) in rows.iter().enumerate() {
-        a[i] = r.a[0];
-        a[m + i] = r.a[1];
-        a[(2 + r.stretch) * m + i] = -r.len_s;
-        b[i] = r.b;
-    }
-    let f = fit::linear(&a, &b, n);
-    Some((
-        Estimate::from_se(f.params[0], f.std_errors[0], f.dof, level),
-        Estimate::from_se(f.params[1], f.std_errors[1], f.dof, level),
-        m,
-    ))
 }
 
 /// The identified plant: the nominal one with each identified axis's friction and
@@ -874,34 +1281,28 @@ pub fn identified_plant(
         Model::Lugre => FrictionModel::Lugre,
     };
     for a in axes {
-        let (ax, j) = if a.axis == AXIS_NAMES[0] {
-            (&mut p.azimuth, a.inertia_kg_m2.value)
-        } else {
-            (&mut p.elevation, a.inertia_kg_m2.value)
-        };
-        ax.friction.positive = a.positive.side();
-        ax.friction.negative = a.negative.side();
-        if let Some(s0) = a.sigma0_nm_per_rad {
-            ax.friction.lugre.sigma0_nm_per_rad = s0.value;
-        }
-        if let Some(s1) = a.sigma1_nm_s_per_rad {
-            ax.friction.lugre.sigma1_nm_s_per_rad = s1.value.max(0.0);
-        }
-        if a.axis == AXIS_NAMES[0] {
-            let i = &mut p.inertia;
-            let (s, c) = a.at_elevation_rad.sin_cos();
-            let rest = i.ixx2_kg_m2 * s * s + i.izz2_kg_m2 * c * c;
-            if j - rest > 0.05 * j {
-                i.izz1_kg_m2 = j - rest;
-            } else {
-                let k = j / i.azimuth_kg_m2(a.at_elevation_rad);
-                i.izz1_kg_m2 *= k;
-                i.ixx2_kg_m2 *= k;
-                i.izz2_kg_m2 *= k;
-            }
-        } else {
-            p.inertia.iyy2_kg_m2 = j;
-        }
+        let axis = usize::from(a.axis != AXIS_NAMES[0]);
+        let sigma = a
+            .sigma0_nm_per_rad
+            .zip(a.sigma1_nm_s_per_rad)
+            .map(|(s0, s1)| (s0.value, s1.value));
+        set_axis(
+            &mut p,
+            axis,
+            a.inertia_kg_m2.value,
+            a.at_elevation_rad,
+            [a.positive.side(), a.negative.side()],
+            sigma,
+            a.inertia_split
+                .as_ref()
+                .filter(|s| s.identifiable)
+                .and_then(|s| {
+                    Some((
+                        s.izz1_plus_izz2_kg_m2?.value,
+                        s.ixx2_minus_izz2_kg_m2?.value,
+                    ))
+                }),
+        );
     }
     p
 }

@@ -7,6 +7,10 @@
 //! - [`identify`](mod@identify): inertia and friction per axis and direction, from
 //!   the physics (steady speeds, breakaways) refined by Levenberg-Marquardt on
 //!   the integrated equation of motion, with confidence intervals (`s^2 (J^T J)^-1`, Student t);
+//!   `F_s` (and LuGre's `sigma_0`, `sigma_1`, `B`) by the model's own dynamics re-simulated
+//!   along the logged commands (internal modules `breakaway`, `lugre`, `model`), LuGre's
+//!   intervals by Newey-West (correlated residuals); the azimuth inertia split into
+//!   eq. (2)'s parts where the logs' elevation varies;
 //! - [`quality`]: the identified plant re-simulated against each log (NRMSE);
 //! - [`output`]: the `[plant]` fragment, the JSON and the figure data;
 //! - [`resim`]: the one module that uses the simulator and the scenario types.
@@ -27,11 +31,14 @@
 //! # Ok::<(), azel_identify::IdentifyError>(())
 //! ```
 
+pub(crate) mod breakaway;
 pub mod error;
 pub mod experiment;
 pub(crate) mod fit;
 pub mod identify;
 pub mod log;
+pub(crate) mod lugre;
+pub(crate) mod model;
 pub mod output;
 pub mod quality;
 pub mod resim;

@@ -12,20 +12,23 @@
 use std::path::Path;
 
 use azel_plant::AXIS_NAMES;
+use azel_sim::run::TRACE_COLUMNS;
 
 use crate::IdentifyError;
 
-/// The signal roles a log can provide, by their names in azel's `trace.csv`.
+/// The signal roles a log can provide, by their names in azel's `trace.csv`
+/// (taken from the simulator's [`TRACE_COLUMNS`], so the two cannot drift apart):
+/// time, command, angle, relative rate and gyro rate of each axis.
 pub const ROLES: [&str; 9] = [
-    "t_s",
-    "az_cmd_v",
-    "el_cmd_v",
-    "az_rad",
-    "el_rad",
-    "az_rate_rad_s",
-    "el_rate_rad_s",
-    "az_gyro_rad_s",
-    "el_gyro_rad_s",
+    TRACE_COLUMNS[0],
+    TRACE_COLUMNS[3],
+    TRACE_COLUMNS[4],
+    TRACE_COLUMNS[5],
+    TRACE_COLUMNS[6],
+    TRACE_COLUMNS[7],
+    TRACE_COLUMNS[8],
+    TRACE_COLUMNS[11],
+    TRACE_COLUMNS[12],
 ];
 
 /// Which column of a log holds each role, and in which unit.
@@ -361,6 +364,18 @@ fn differentiate(t: &[f64], x: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_roles_are_the_traces_time_command_angle_rate_and_gyro_columns() {
+        // Indexed out of the simulator's column list: this pins what each index means.
+        assert_eq!(ROLES[0], "t_s");
+        for (i, axis) in ["az", "el"].into_iter().enumerate() {
+            assert_eq!(ROLES[1 + i], format!("{axis}_cmd_v"));
+            assert_eq!(ROLES[3 + i], format!("{axis}_rad"));
+            assert_eq!(ROLES[5 + i], format!("{axis}_rate_rad_s"));
+            assert_eq!(ROLES[7 + i], format!("{axis}_gyro_rad_s"));
+        }
+    }
 
     #[test]
     fn a_mapped_log_is_converted_to_si() {

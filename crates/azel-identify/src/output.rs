@@ -1,6 +1,7 @@
 //! What `azel identify` writes: the `[plant]` fragment (the scenario's own field
 //! names, only the identified fields), the JSON (`plant` with the same structure,
-//! `axes.AXIS.inertia_kg_m2`, `confidence`, `fit`, `diagnostics`, `figures`) and
+//! `axes.AXIS.inertia_kg_m2`, `axes.azimuth.inertia_split` (which split of the
+//! azimuth inertia the logs determine, and why), `confidence`, `fit`, `diagnostics`, `figures`) and
 //! the measured-against-simulated traces per log and axis as CSV.
 
 use std::fmt::Write as _;
@@ -42,6 +43,14 @@ pub fn plant_fragment(id: &Identification) -> String {
     let mut inertia = String::new();
     for a in &id.axes {
         if a.axis == AXIS_NAMES[0] {
+            let split = match &a.inertia_split {
+                Some(s) if s.identifiable => {
+                    "# split from logs at several elevations: izz1 + izz2 and ixx2 - izz2\n\
+                     #   identified, izz2 nominal (eq. 2 holds izz1, izz2 only as their sum)\n"
+                }
+                _ => "# one elevation: izz1 set to meet it, izz2 and ixx2 nominal\n",
+            };
+            let _ = write!(inertia, "{split}");
             let _ = writeln!(
                 inertia,
                 "# azimuth: effective inertia {:.4} kg m^2 at elevation {:.4} rad\n\
@@ -122,7 +131,7 @@ fn axis_json(a: &AxisIdentification, plant: &PlatformParams) -> (Value, Value, V
         "moving_threshold_rad_s": a.moving_threshold_rad_s,
         "sliding_windows": a.sliding_windows,
         "sliding_residual_rms_nm_s": a.sliding_residual_rms_nm_s,
-        "presliding_windows": a.presliding_windows,
+        "presliding_samples": a.presliding_samples,
         "rate_sources": a.rate_sources,
     });
     let ax = if a.axis == AXIS_NAMES[0] {
@@ -157,7 +166,17 @@ pub fn to_json(id: &Identification, logs: &[String]) -> Value {
     for a in &id.axes {
         axes.insert(
             a.axis.into(),
-            json!({ "inertia_kg_m2": a.inertia_kg_m2.value, "at_elevation_rad": a.at_elevation_rad }),
+            match &a.inertia_split {
+                Some(split) => json!({
+                    "inertia_kg_m2": a.inertia_kg_m2.value,
+                    "at_elevation_rad": a.at_elevation_rad,
+                    "inertia_split": split,
+                }),
+                None => json!({
+                    "inertia_kg_m2": a.inertia_kg_m2.value,
+                    "at_elevation_rad": a.at_elevation_rad,
+                }),
+            },
         );
         let (c, d, f) = axis_json(a, &id.plant);
         confidence.insert(a.axis.into(), c);

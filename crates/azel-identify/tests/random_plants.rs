@@ -55,11 +55,16 @@ fn identify_one(
     azel_identify::run(&[log], &opts).unwrap_or_else(|e| panic!("seed {seed} axis {axis}: {e}"))
 }
 
-#[test]
-fn twenty_random_static_plants_are_identified_within_tolerance() {
+/// Identifies 20 random plants of `friction` (both axes) with `model` and checks
+/// the issue's tolerances; prints the worst errors and the coverage; returns the
+/// coverage rows.
+fn twenty_random_plants(friction: FrictionModel, model: Model) -> Coverage {
     let mut cov = Coverage::default();
-    let mut worst = [0.0f64; 4];
+    let mut worst = [0.0f64; 6];
     let mut failures: Vec<String> = Vec::new();
+    let mut time = std::time::Duration::ZERO;
+    // Sum of signed relative F_s errors, of relative interval half-widths, count.
+    let mut fs_bias = (0.0, 0.0, 0.0);
     macro_rules! check {
         ($c:expr, $($f:tt)*) => {
             let ok: bool = $c;
@@ -70,10 +75,12 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
     }
     for seed in 0..20u64 {
         let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
-        let truth = common::random_plant(&mut rng, FrictionModel::Static);
+        let truth = common::random_plant(&mut rng, friction);
         let guessed = common::guess(&mut rng, &truth);
         for axis in 0..2 {
-            let id = identify_one(&truth, &guessed, axis, seed, Model::Static);
+            let t0 = std::time::Instant::now();
+            let id = identify_one(&truth, &guessed, axis, seed, model);
+            time += t0.elapsed();
             let a = &id.axes[0];
             let t = truth.axes()[axis];
             let j = if axis == 0 {
@@ -117,6 +124,13 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
                 cov.count("coulomb", &s.coulomb_nm, ts.coulomb_nm);
                 cov.count("viscous", &s.viscous_nm_s_per_rad, ts.viscous_nm_s_per_rad);
                 cov.count("static", &s.static_nm, ts.static_nm);
+                fs_bias.0 += s.static_nm.value / ts.static_nm - 1.0;
+                fs_bias.1 += s
+                    .static_nm
+                    .high
+                    .zip(s.static_nm.low)
+                    .map_or(0.0, |(h, l)| 0.5 * (h - l) / ts.static_nm);
+                fs_bias.2 += 1.0;
                 if s.stribeck_s_per_rad.excited {
                     let eb = common::rel(s.stribeck_s_per_rad.value, ts.stribeck_s_per_rad);
                     check!(
@@ -128,8 +142,24 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
                     cov.count("stribeck", &s.stribeck_s_per_rad, ts.stribeck_s_per_rad);
                 }
             }
-            // Re-simulation of the written fragment reproduces the log within the
-            // reported NRMSE (recomputed here from the fragment, independently).
+            if model == Model::Lugre {
+                let l = &t.friction.lugre;
+                for (name, e, truth_value, w) in [
+                    ("sigma0", a.sigma0_nm_per_rad, l.sigma0_nm_per_rad, 4),
+                    ("sigma1", a.sigma1_nm_s_per_rad, l.sigma1_nm_s_per_rad, 5),
+                ] {
+                    let e = e.expect("LuGre estimates");
+                    if e.excited {
+                        let r = common::rel(e.value, truth_value);
+                        check!(r < 0.30, "{ctx}: {name} {} vs {truth_value}", e.value);
+                        worst[w] = worst[w].max(r);
+                        cov.count(name, &e, truth_value);
+                    } else {
+                        println!("{ctx}: {name} not excited ({} vs {truth_value})", e.value);
+                    }
+                }
+            }
+            // Re-simulation of the identified plant reproduces the log.
             let fit = &id.fit[0];
             check!(
                 fit.rate_nrmse < 0.02,
@@ -139,15 +169,24 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
         }
     }
     println!(
-        "worst relative errors: J {:.3} %, F_c {:.3} %, F_v {:.3} %, F_s {:.3} %",
+        "{model:?}: worst relative errors: J {:.3} %, F_c {:.3} %, F_v {:.3} %, F_s {:.3} %, \
+         sigma_0 {:.1} %, sigma_1 {:.1} %; identification {:.2} s per axis",
         100.0 * worst[0],
         100.0 * worst[1],
         100.0 * worst[2],
-        100.0 * worst[3]
+        100.0 * worst[3],
+        100.0 * worst[4],
+        100.0 * worst[5],
+        time.as_secs_f64() / 40.0
+    );
+    println!(
+        "{model:?}: F_s mean signed error {:+.3} %, mean interval half-width {:.3} %",
+        100.0 * fs_bias.0 / fs_bias.2,
+        100.0 * fs_bias.1 / fs_bias.2
     );
     for (name, hit, n) in &cov.rows {
         println!(
-            "95 % interval coverage, {name}: {hit}/{n} = {:.0} %",
+            "{model:?}: 95 % interval coverage, {name}: {hit}/{n} = {:.0} %",
             100.0 * *hit as f64 / *n as f64
         );
     }
@@ -157,6 +196,12 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
         failures.len(),
         failures.join("\n")
     );
+    cov
+}
+
+#[test]
+fn twenty_random_static_plants_are_identified_within_tolerance() {
+    let cov = twenty_random_plants(FrictionModel::Static, Model::Static);
     // The regression intervals (J, F_c, F_v) cover at about their rate: at least
     // 80 % over these draws (95 % nominal; the binomial spread of ~40-80 draws and
     // the model error of the trapezoid friction integral are allowed for).
@@ -164,6 +209,14 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
         if ["inertia", "coulomb", "viscous"].contains(name) {
             assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
         }
+    }
+}
+
+#[test]
+fn twenty_random_lugre_plants_are_identified_within_tolerance() {
+    let cov = twenty_random_plants(FrictionModel::Lugre, Model::Lugre);
+    for (name, hit, n) in &cov.rows {
+        println!("{name} {hit}/{n}");
     }
 }
 

@@ -498,7 +498,7 @@ pub fn comparison_figure(
 
 /// Draws one figure as `STEM.svg` and `STEM.png` in `dir` (`draw` is called once
 /// per file) and describes it for the page.
-fn both_formats(
+pub(crate) fn both_formats(
     dir: &Path,
     stem: &str,
     title: String,

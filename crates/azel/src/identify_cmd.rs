@@ -237,6 +237,9 @@ pub(crate) fn identify(args: IdentifyArgs) -> Result<Status, Failure> {
                 )?;
             }
         }
+        azel_report::html::identify::write_identify_report(dir, &id, &names).map_err(|e| {
+            Failure::BadInput(format!("{}: cannot write the report: {e}", dir.display()))
+        })?;
     }
     if args.json {
         crate::outln!("{json_text}");

@@ -94,13 +94,24 @@ pub fn simulate_log(
     seed: u64,
     name: &str,
 ) -> Log {
+    simulate_log_at(e, truth, seed, name, 0.0)
+}
+
+/// As [`simulate_log`], the platform starting at elevation `elevation_rad`.
+pub fn simulate_log_at(
+    e: &experiment::Experiment,
+    truth: &PlatformParams,
+    seed: u64,
+    name: &str,
+    elevation_rad: f64,
+) -> Log {
     let [az, el] = e.tables();
     let mut s = azel_identify::resim::open_loop_scenario(
         name,
         truth,
         [az, el],
         e.duration_s(),
-        [0.0, 0.0],
+        [0.0, elevation_rad],
         1000.0,
     );
     s.open_loop = Some(OpenLoop {

@@ -1,5 +1,6 @@
 //! The HTML pages: a scenario's `report.html` ([`scenario`]), `index.html` of
-//! `azel paper` ([`index`]) and a campaign's `report.html` ([`campaign`]).
+//! `azel paper` ([`index`]), a campaign's `report.html` ([`campaign`]) and that of
+//! `azel identify` ([`identify`]).
 //!
 //! Markup is written with `maud`, which escapes every interpolated string by
 //! construction (only the inline SVG figures, which plotters wrote as XML, go
@@ -10,6 +11,7 @@
 //! HTML parsers ignore), so tests parse them with an XML parser.
 
 pub mod campaign;
+pub mod identify;
 pub mod index;
 pub mod scenario;
 

@@ -101,6 +101,29 @@ fn the_rehearsed_experiment_identifies_the_papers_elevation() {
         json["fit"]
     );
     assert!(d.path().join("id/fit-1-elevation.csv").is_file());
+    // The report page: well-formed, with the friction curve, the traces and the
+    // residuals as SVG and PNG beside it, and the parameter table.
+    let html = std::fs::read_to_string(d.path().join("id/report.html")).unwrap();
+    roxmltree::Document::parse(&html).unwrap_or_else(|e| panic!("report.html: {e}"));
+    for stem in [
+        "identify-elevation-stribeck",
+        "identify-elevation-log1-traces",
+        "identify-elevation-log1-residuals",
+    ] {
+        for ext in ["svg", "png"] {
+            let f = format!("{stem}.{ext}");
+            assert!(d.path().join("id").join(&f).is_file(), "{f}");
+            assert!(html.contains(&f), "{f} not linked");
+        }
+    }
+    for text in [
+        "F_s",
+        "F_c",
+        "rate NRMSE",
+        "fitted curve, positive direction",
+    ] {
+        assert!(html.contains(text), "{text} missing from the report");
+    }
     // --json prints the same document.
     let r = d.azel(&["identify", "run/trace.csv", "--json"]);
     r.code(0);
