@@ -154,24 +154,31 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
 
 /// Levenberg-Marquardt from `p0`; the covariance from the Jacobian at the optimum.
 pub(crate) fn levenberg_marquardt(problem: &impl Residuals, p0: &[f64]) -> Fit {
-    levenberg_marquardt_with(problem, p0, 100.0)
+    levenberg_marquardt_with(problem, p0, 100.0, None)
 }
 
 /// As [`levenberg_marquardt`] with MINPACK's initial step bound `factor` (its
-/// default 100; smaller keeps the first steps near `p0`).
+/// default 100; smaller keeps the first steps near `p0`) and, if given, the
+/// tolerances `(ftol, xtol)` on the relative reduction of the sum of squares and
+/// the relative change of the parameters (defaults near `sqrt(eps)`; looser ones
+/// end sooner a fit whose Jacobian is itself a finite difference).
 pub(crate) fn levenberg_marquardt_with(
     problem: &impl Residuals,
     p0: &[f64],
     stepbound: f64,
+    tolerances: Option<(f64, f64)>,
 ) -> Fit {
     let start = Problem {
         inner: problem,
         p: DVector::from_column_slice(p0),
     };
-    let (done, _report) = LevenbergMarquardt::new()
+    let mut lm = LevenbergMarquardt::new()
         .with_patience(200)
-        .with_stepbound(stepbound)
-        .minimize(start);
+        .with_stepbound(stepbound);
+    if let Some((ftol, xtol)) = tolerances {
+        lm = lm.with_ftol(ftol).with_xtol(xtol);
+    }
+    let (done, _report) = lm.minimize(start);
     let p = done.p.clone();
     let m = problem.len();
     let n = p.len();

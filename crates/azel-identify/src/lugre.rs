@@ -177,7 +177,7 @@ impl OutputError<'_, '_> {
         let free: Vec<usize> = all
             .iter()
             .copied()
-            .filter(|&c| !(c < 2 && degenerate(c)) && !(c >= 4 && degenerate(c - 4)))
+            .filter(|&c| !(c < 2 && degenerate(c) || c >= 4 && degenerate(c - 4)))
             .collect();
         if free.len() == all.len() {
             f
@@ -194,7 +194,9 @@ impl OutputError<'_, '_> {
             free: free.to_vec(),
         };
         let q0: Vec<f64> = free.iter().map(|&c| p0[c]).collect();
-        let g = fit::levenberg_marquardt_with(&sub, &q0, 1.0);
+        // ftol 1e-6, xtol 1e-5: the parameters are logarithms, so 1e-5 of ln sigma_0
+        // (~14) is 0.014 % of sigma_0, far inside any interval.
+        let g = fit::levenberg_marquardt_with(&sub, &q0, 1.0, Some((1e-6, 1e-5)));
         let mut groups = Vec::with_capacity(self.stretches.len());
         let mut o = 0;
         for s in self.stretches {
