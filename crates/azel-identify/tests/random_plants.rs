@@ -6,7 +6,9 @@
 //! `J a = R K_tau u - F(v)`; a consistent estimator of it must recover the
 //! simulated plant's `J`, `F_c`, `F_v` to the noise level, `F_s` to the breakaway
 //! detection's resolution, and its intervals must cover the truth at about their
-//! stated rate. The coverage is counted and printed (`--nocapture`).
+//! stated rate. The coverage is counted and printed (`--nocapture`). The same for
+//! 20 LuGre plants identified with the LuGre model, whose `sigma_0`, `sigma_1`
+//! the presliding sweep and the breakaway ramps must give within 30 %.
 
 mod common;
 
@@ -204,7 +206,9 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
     let cov = twenty_random_plants(FrictionModel::Static, Model::Static);
     // The regression intervals (J, F_c, F_v) cover at about their rate: at least
     // 80 % over these draws (95 % nominal; the binomial spread of ~40-80 draws and
-    // the model error of the trapezoid friction integral are allowed for).
+    // the model error of the trapezoid friction integral are allowed for). F_s's
+    // covers about 75 %: the located onsets read F_s +0.09 % high on average (under
+    // one sample's torque step), a bias its interval does not hold; printed.
     for (name, hit, n) in &cov.rows {
         if ["inertia", "coulomb", "viscous"].contains(name) {
             assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
@@ -215,8 +219,16 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
 #[test]
 fn twenty_random_lugre_plants_are_identified_within_tolerance() {
     let cov = twenty_random_plants(FrictionModel::Lugre, Model::Lugre);
+    // J, F_c, F_v (sliding fit) and sigma_0, sigma_1 (output error, Newey-West)
+    // cover at about their rate. F_s and B of the output-error fit under-cover
+    // (about 50 % and 40 % on these draws): their Newey-West errors count the
+    // residuals' correlation but not the error of the sliding fit's J, F_c, F_v,
+    // which the fit holds fixed (not yet propagated: the likely cause, since the
+    // slip after breakaway is most sensitive to them); printed, not asserted.
     for (name, hit, n) in &cov.rows {
-        println!("{name} {hit}/{n}");
+        if ["inertia", "coulomb", "viscous", "sigma0", "sigma1"].contains(name) {
+            assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
+        }
     }
 }
 
