@@ -104,7 +104,14 @@ fn the_rehearsed_experiment_identifies_the_papers_elevation() {
     // The report page: well-formed, with the friction curve, the traces and the
     // residuals as SVG and PNG beside it, and the parameter table.
     let html = std::fs::read_to_string(d.path().join("id/report.html")).unwrap();
-    roxmltree::Document::parse(&html).unwrap_or_else(|e| panic!("report.html: {e}"));
+    roxmltree::Document::parse_with_options(
+        &html,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..roxmltree::ParsingOptions::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("report.html: {e}"));
     for stem in [
         "identify-elevation-stribeck",
         "identify-elevation-log1-traces",
