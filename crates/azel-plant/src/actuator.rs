@@ -178,6 +178,18 @@ impl CurrentLoop {
     pub fn torque_nm(&self) -> f64 {
         self.start_nm
     }
+
+    /// The held torque command, N m.
+    #[inline]
+    pub fn target_nm(&self) -> f64 {
+        self.target_nm
+    }
+
+    /// The loop's rate `w_c = 2 pi f_c`, rad/s (`inf` when ideal).
+    #[inline]
+    pub fn rate_per_s(&self) -> f64 {
+        self.rate_per_s
+    }
 }
 
 #[cfg(test)]

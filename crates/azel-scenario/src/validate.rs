@@ -339,26 +339,13 @@ impl Scenario {
                 ),
             ));
         }
-        // Modelled in azel-plant but not applied by the engine yet: refused, so no
-        // run is silently ideal.
-        if s.sampling_jitter_s != 0.0 {
-            return Err(FieldError::new(
-                "simulation.sampling_jitter_s",
-                s.sampling_jitter_s,
-                "0 (not simulated yet: the engine samples the sensors at t_k = k T exactly; \
-                 remove the field)",
-            ));
-        }
-        for (name, axis) in azel_plant::AXIS_NAMES.iter().zip(self.plant.axes()) {
-            if let Some(f) = axis.actuator.current_loop_bandwidth_hz {
-                return Err(FieldError::new(
-                    format!("plant.{name}.actuator.current_loop_bandwidth_hz"),
-                    f,
-                    "no value (not simulated yet: the engine applies the commanded torque \
-                     at once; remove the field)",
-                ));
-            }
-        }
+        // The jitter's bound 3 s must keep each sample inside its own period.
+        azel_plant::timing::SamplingJitter::new(
+            s.sampling_jitter_s,
+            period,
+            azel_plant::NoiseSeed(s.seed),
+        )
+        .map_err(|e| FieldError::new(format!("simulation.{}", e.field), e.value, e.allowed))?;
         if self.sensors.rate_source == azel_plant::sensors::RateSource::EncoderDifference {
             let fc = self.sensors.encoder_rate_filter_hz_at(s.control_rate_hz);
             if fc > 0.5 * s.control_rate_hz {

@@ -81,21 +81,34 @@ fn bad_values_name_the_line_field_and_range() {
     assert!(e.contains("plant.elevation.actuator.command_bits"), "{e}");
 }
 
-/// Modelled but not simulated yet: refused (exit 2, located) rather than run
-/// silently ideal.
+/// The jitter's bound (3 standard deviations) must stay within half the sample
+/// period, so the samples keep their order; a current loop needs a positive
+/// bandwidth. Both are simulated, so valid values load.
 #[test]
-fn settings_the_engine_does_not_simulate_are_refused() {
-    let e = error("[simulation]\nsampling_jitter_s = 1e-6\n");
+fn jitter_and_current_loop_are_checked_and_accepted() {
+    let e = error("[simulation]\nsampling_jitter_s = 2e-4\n");
     assert!(e.starts_with("user.toml:4:"), "{e}");
     assert!(e.contains("simulation.sampling_jitter_s"), "{e}");
-    assert!(e.contains("not simulated yet"), "{e}");
-    let e = error("[plant.elevation.actuator]\ncurrent_loop_bandwidth_hz = 500.0\n");
+    assert!(e.contains("half the sample period"), "{e}");
+    let e = error("[plant.elevation.actuator]\ncurrent_loop_bandwidth_hz = 0.0\n");
     assert!(e.starts_with("user.toml:4:"), "{e}");
     assert!(
         e.contains("plant.elevation.actuator.current_loop_bandwidth_hz"),
         "{e}"
     );
-    assert!(e.contains("not simulated yet"), "{e}");
+    let s = load_str(
+        &format!(
+            "{HEAD}[simulation]\nsampling_jitter_s = 1e-5\n\
+             [plant.elevation.actuator]\ncurrent_loop_bandwidth_hz = 500.0\n"
+        ),
+        "u.toml",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.simulation.sampling_jitter_s, 1e-5);
+    assert_eq!(
+        s.plant.elevation.actuator.current_loop_bandwidth_hz,
+        Some(500.0)
+    );
 }
 
 #[test]

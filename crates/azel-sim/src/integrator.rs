@@ -23,16 +23,32 @@
 //! LuGre axis changes side of `g`. The breakaway torque thus holds an axis exactly,
 //! and events do not cost the method its order.
 //!
+//! **Current loop.** The drive torque follows the held torque command through
+//! the exact first-order lag of `azel_plant::actuator::CurrentLoop`,
+//! `T(t) = T_c + (T_0 - T_c) e^{-w_c (t - t_0)}` from the instant `t_0` the
+//! command changed: a known function of time, not a state. The event functions
+//! (breakaway, arrival at rest) read it at their exact instant. The stages take
+//! exponentially fitted torques: the start value `T(t_n)` and, at the mid and end
+//! stages, `T_c + D (6 phi_2(x) - 1)/2` and `T_c + D (6 phi_1(x) - 12 phi_2(x) + 1)`
+//! (`D = T(t_n) - T_c`, `x = -w_c s`), which differ from `T(t)` at those instants by
+//! `O(x^3)` and make the RK4 weights integrate the transient exactly: the
+//! velocity gains `D s phi_1(x)`, the angle `D s^2 phi_2(x)`, the exact integrals
+//! of `D e^{-w_c t}`. So a torque step is exact on a rigid axis (to rounding,
+//! whatever `w_c h`), and the method keeps its order elsewhere. An ideal current
+//! loop (`T = T_c` at once) takes no exponential.
+//!
 //! **Gyros** are advanced by their exact discretization over each accepted step
-//! (first-order hold of the true inertial rate between the step's ends).
+//! (first-order hold of the true inertial rate between the step's ends: exact while
+//! the acceleration is constant over the step, second order in the step otherwise).
 //!
 //! Accuracy and cost are measured in `tests/convergence.rs` and `benches/`.
 
+use azel_plant::actuator::CurrentLoop;
 use azel_plant::friction::stribeck;
 use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
 
-use crate::phi::phi123_with_expm1;
+use crate::phi::{phi123, phi123_with_expm1};
 use crate::plant_model::{AngleTrig, AxisMode, N, PlantModel, V, Z};
 use crate::{Numerics, SimError};
 
@@ -67,8 +83,15 @@ pub struct Integrator {
     base_now: BaseState,
     /// The base state at the end of the last trial step, reused when it is accepted.
     base_end: (f64, BaseState),
+    /// The current loops of the two axes, their interval starting at `current_t0`.
+    current: [CurrentLoop; 2],
+    /// The instant the held torque command last changed, s.
+    current_t0: f64,
     stats: Numerics,
 }
+
+/// The drive torques at the stage times of one trial step: start, mid, end.
+type StageTorques = [[f64; 2]; 3];
 
 impl Integrator {
     /// A new integrator at `t = 0` with state `y0` (bristles as given, usually 0).
@@ -92,6 +115,7 @@ impl Integrator {
                 },
             }
         });
+        let current = [0, 1].map(|i| CurrentLoop::new(&model.params.axes()[i].actuator));
         Integrator {
             gyro: omega.map(GyroState::settled),
             gyro_step: GyroStep::new(&gyro_params, step_s),
@@ -105,8 +129,57 @@ impl Integrator {
             omega,
             base_now,
             base_end: (0.0, base_now),
+            current,
+            current_t0: 0.0,
             stats: Numerics::default(),
         }
+    }
+
+    /// The drive torque of each axis at the current time (the current loop's
+    /// output for the held command), N m.
+    pub fn drive_torque_nm(&self) -> [f64; 2] {
+        self.torque_at(self.t)
+    }
+
+    /// The drive torques at time `t` (no earlier than the last command change), N m.
+    #[inline]
+    fn torque_at(&self, t: f64) -> [f64; 2] {
+        let e = t - self.current_t0;
+        [self.current[0].torque_at(e), self.current[1].torque_at(e)]
+    }
+
+    /// Holds the torque command `target_nm` from the current time on: the
+    /// current loops continue from the torque they have reached.
+    #[inline]
+    fn hold_torque(&mut self, target_nm: [f64; 2]) {
+        let e = self.t - self.current_t0;
+        for (c, target) in self.current.iter_mut().zip(target_nm) {
+            c.advance(e);
+            c.set_target(target);
+        }
+        self.current_t0 = self.t;
+    }
+
+    /// The stage torques of a trial step of length `s` from the current time
+    /// (module docs: exponentially fitted so the RK4 weights integrate the
+    /// current loop's transient exactly).
+    #[inline]
+    fn stage_torques(&self, s: f64) -> StageTorques {
+        let start = self.torque_at(self.t);
+        let mut out = [start; 3];
+        for (i, c) in self.current.iter().enumerate() {
+            let target = c.target_nm();
+            let d = start[i] - target;
+            if d == 0.0 {
+                out[1][i] = target;
+                out[2][i] = target;
+                continue;
+            }
+            let [p1, p2, _] = phi123(-c.rate_per_s() * s);
+            out[1][i] = target + d * (3.0 * p2 - 0.5);
+            out[2][i] = target + d * (6.0 * p1 - 12.0 * p2 + 1.0);
+        }
+        out
     }
 
     /// The plant model.
@@ -173,10 +246,14 @@ impl Integrator {
         first: u32,
         last: u32,
     ) -> Result<(), SimError> {
+        if first > last {
+            return Ok(());
+        }
         let drive = self.model.drive_torque_nm(command_v);
+        self.hold_torque(drive);
         for k in first..=last {
             let t_end = t_start + f64::from(k) * self.step_s;
-            self.advance_to(t_end, drive)?;
+            self.advance_to(t_end)?;
         }
         Ok(())
     }
@@ -187,21 +264,22 @@ impl Integrator {
     /// time plus `step_s`).
     pub fn advance_until(&mut self, command_v: [f64; 2], t_end: f64) -> Result<(), SimError> {
         let drive = self.model.drive_torque_nm(command_v);
-        self.advance_to(t_end, drive)
+        self.hold_torque(drive);
+        self.advance_to(t_end)
     }
 
     /// Integrates to `t_end` (one nominal step, possibly cut by events).
-    fn advance_to(&mut self, t_end: f64, drive: [f64; 2]) -> Result<(), SimError> {
+    fn advance_to(&mut self, t_end: f64) -> Result<(), SimError> {
         // A guard against an event cascade that makes no progress.
         for _ in 0..64 {
-            self.apply_pending_events(drive);
+            self.apply_pending_events();
             let s = t_end - self.t;
             if s <= EVENT_TIME_TOL_S {
                 self.t = t_end;
                 return Ok(());
             }
-            let y1 = self.trial_step(s, drive);
-            match self.earliest_event(s, &y1, drive) {
+            let y1 = self.trial_step(s);
+            match self.earliest_event(s, &y1) {
                 None => {
                     self.accept(y1, s, t_end)?;
                     return Ok(());
@@ -209,7 +287,7 @@ impl Integrator {
                 Some((axis, kind, s_hit, y_hit)) => {
                     let t_hit = self.t + s_hit;
                     self.accept(y_hit, s_hit, t_hit)?;
-                    self.apply_event(axis, kind, drive);
+                    self.apply_event(axis, kind);
                 }
             }
         }
@@ -221,8 +299,9 @@ impl Integrator {
     }
 
     /// One ETDRK4 step of length `s` from the current state with the modes held.
-    fn trial_step(&mut self, s: f64, drive: [f64; 2]) -> [f64; N] {
+    fn trial_step(&mut self, s: f64) -> [f64; N] {
         self.stats.derivative_evaluations += 4;
+        let [drive0, drive_mid, drive_end] = self.stage_torques(s);
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
@@ -231,7 +310,7 @@ impl Integrator {
         // change of lambda during a breakaway).
         // The stages take sin/cos of the angles by angle addition from y0's.
         let trig = AngleTrig::at(y0);
-        let f0 = m.derivative_with(y0, modes, drive, &self.base_now, &trig);
+        let f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
         let mut y_mid = *y0;
         y_mid[V] += 0.5 * s * f0[V];
         y_mid[V + 1] += 0.5 * s * f0[V + 1];
@@ -244,7 +323,7 @@ impl Integrator {
         let base_end = m.base.at(self.t + s);
         self.base_end = (self.t + s, base_end);
         // N(y) = f(y) - c y
-        let nl = |y: &[f64; N], base: &BaseState| {
+        let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2]| {
             let mut f = m.derivative_with(y, modes, drive, base, &trig);
             f[Z] -= c[Z] * y[Z];
             f[Z + 1] -= c[Z + 1] * y[Z + 1];
@@ -254,11 +333,11 @@ impl Integrator {
             // Classical RK4 (ETDRK4 with a zero linear part).
             let k1 = f0;
             let ya = add(y0, 0.5 * s, &k1);
-            let k2 = nl(&ya, &base_mid);
+            let k2 = nl(&ya, &base_mid, drive_mid);
             let yb = add(y0, 0.5 * s, &k2);
-            let k3 = nl(&yb, &base_mid);
+            let k3 = nl(&yb, &base_mid, drive_mid);
             let yc = add(y0, s, &k3);
-            let k4 = nl(&yc, &base_end);
+            let k4 = nl(&yc, &base_end, drive_end);
             let mut y1 = *y0;
             for j in 0..N {
                 y1[j] += s / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
@@ -292,17 +371,17 @@ impl Integrator {
         for j in 0..N {
             a[j] = e2[j] * y0[j] + q[j] * nu[j];
         }
-        let na = nl(&a, &base_mid);
+        let na = nl(&a, &base_mid, drive_mid);
         let mut b = [0.0; N];
         for j in 0..N {
             b[j] = e2[j] * y0[j] + q[j] * na[j];
         }
-        let nb = nl(&b, &base_mid);
+        let nb = nl(&b, &base_mid, drive_mid);
         let mut cc = [0.0; N];
         for j in 0..N {
             cc[j] = e2[j] * a[j] + q[j] * (2.0 * nb[j] - nu[j]);
         }
-        let nc = nl(&cc, &base_end);
+        let nc = nl(&cc, &base_end, drive_end);
         let mut y1 = [0.0; N];
         for j in 0..N {
             y1[j] = e[j] * y0[j] + w[j][0] * nu[j] + w[j][1] * (na[j] + nb[j]) + w[j][2] * nc[j];
@@ -310,9 +389,9 @@ impl Integrator {
         y1
     }
 
-    /// The value of an axis's event function at `y`: non-negative while no event,
-    /// negative once the event has happened.
-    fn event_value(&self, axis: usize, y: &[f64; N], drive: [f64; 2]) -> Option<(Event, f64)> {
+    /// The value of an axis's event function at `y` at time `t`: non-negative
+    /// while no event, negative once the event has happened.
+    fn event_value(&self, axis: usize, y: &[f64; N], t: f64) -> Option<(Event, f64)> {
         match (self.model.params.friction_model, self.modes[axis]) {
             (FrictionModel::None, _) => None,
             (_, AxisMode::Sliding { direction }) => {
@@ -320,7 +399,7 @@ impl Integrator {
             }
             (_, AxisMode::Stuck) => {
                 let f = &self.model.params.axes()[axis].friction;
-                let net = self.model.net_torque_nm(y, drive)[axis];
+                let net = self.model.net_torque_nm(y, self.torque_at(t))[axis];
                 Some((
                     Event::Breakaway,
                     (f.positive.static_nm - net).min(f.negative.static_nm + net),
@@ -331,21 +410,16 @@ impl Integrator {
 
     /// Finds the earliest event within a trial step of length `s` ending in `y1`:
     /// the axis, the kind, the located step length and the state just past the event.
-    fn earliest_event(
-        &mut self,
-        s: f64,
-        y1: &[f64; N],
-        drive: [f64; 2],
-    ) -> Option<(usize, Event, f64, [f64; N])> {
+    fn earliest_event(&mut self, s: f64, y1: &[f64; N]) -> Option<(usize, Event, f64, [f64; N])> {
         let mut best: Option<(usize, Event, f64, [f64; N])> = None;
         for axis in 0..2 {
-            let Some((kind, g1)) = self.event_value(axis, y1, drive) else {
+            let Some((kind, g1)) = self.event_value(axis, y1, self.t + s) else {
                 continue;
             };
             if g1 >= 0.0 {
                 continue;
             }
-            let (s_hit, y_hit) = self.locate(axis, s, g1, *y1, drive);
+            let (s_hit, y_hit) = self.locate(axis, s, g1, *y1);
             if best.as_ref().is_none_or(|b| s_hit < b.2) {
                 best = Some((axis, kind, s_hit, y_hit));
             }
@@ -358,16 +432,9 @@ impl Integrator {
 
     /// Bracketed root search for the event of `axis` over the step length: returns
     /// the step length just past the crossing and the state there.
-    fn locate(
-        &mut self,
-        axis: usize,
-        s: f64,
-        g_end: f64,
-        y_end: [f64; N],
-        drive: [f64; 2],
-    ) -> (f64, [f64; N]) {
+    fn locate(&mut self, axis: usize, s: f64, g_end: f64, y_end: [f64; N]) -> (f64, [f64; N]) {
         let g0 = self
-            .event_value(axis, &self.y, drive)
+            .event_value(axis, &self.y, self.t)
             .map_or(0.0, |(_, g)| g.max(0.0));
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
@@ -385,8 +452,10 @@ impl Integrator {
             } else {
                 0.5 * (lo + hi)
             };
-            let y_m = self.trial_step(m, drive);
-            let g_m = self.event_value(axis, &y_m, drive).map_or(0.0, |(_, g)| g);
+            let y_m = self.trial_step(m);
+            let g_m = self
+                .event_value(axis, &y_m, self.t + m)
+                .map_or(0.0, |(_, g)| g);
             if g_m < 0.0 {
                 hi = m;
                 g_hi = g_m;
@@ -408,8 +477,9 @@ impl Integrator {
     }
 
     /// Switches the mode of `axis` at the current state after its event.
-    fn apply_event(&mut self, axis: usize, kind: Event, drive: [f64; 2]) {
+    fn apply_event(&mut self, axis: usize, kind: Event) {
         let model = self.model.params.friction_model;
+        let drive = self.torque_at(self.t);
         match (kind, model) {
             (Event::Reversal, FrictionModel::Static) => self.arrive_at_rest(axis, drive),
             (Event::Reversal, _) => {
@@ -440,13 +510,13 @@ impl Integrator {
 
     /// Events already due at the current state (a new command made a stuck axis
     /// break away; a velocity sits past zero after another axis's event).
-    fn apply_pending_events(&mut self, drive: [f64; 2]) {
+    fn apply_pending_events(&mut self) {
         for axis in 0..2 {
-            if let Some((kind, g)) = self.event_value(axis, &self.y, drive)
+            if let Some((kind, g)) = self.event_value(axis, &self.y, self.t)
                 && g < 0.0
             {
                 self.stats.events += 1;
-                self.apply_event(axis, kind, drive);
+                self.apply_event(axis, kind);
             }
         }
     }
@@ -535,3 +605,4 @@ fn add(y: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
     }
     out
 }
+

@@ -15,19 +15,38 @@
 //! counts, and the encoder-difference rate when `sensors.rate_source` says so),
 //! their noise seeded by `simulation.seed`. The command is realized by each
 //! axis's DAC ([`realize_command`]: saturation, `command_bits` quantization);
-//! torque ripple and cogging act in the plant model's drive torque. The current
-//! loop's lag and the sampling jitter are refused before the loop
-//! ([`refuse_unsimulated`]) until they are simulated.
+//! the drive torque follows it through the current loop's first-order lag
+//! (`plant.AXIS.actuator.current_loop_bandwidth_hz`, exact, inside the
+//! integrator's steps: [`crate::integrator`]), with torque ripple and cogging in
+//! the plant model's drive torque.
+//!
+//! **Sampling jitter** (`simulation.sampling_jitter_s = s > 0`) models the jitter
+//! of the sampling interrupt: sample `k >= 1` reads the sensors at
+//! `t_k = k T + delta_k`, `delta_k` white, a normal of standard deviation `s`
+//! truncated to `+-3 s` (`azel_plant::timing::SamplingJitter`, its own ChaCha8
+//! stream `timing.sampling_jitter`), and the PWM update follows the interrupt: the
+//! command computed from those readings takes effect at `t_k + d`. Sample 0
+//! starts the loop at `t = 0`. The controller still believes its sample time is
+//! `T` (firmware counts interrupts, it does not time them): its setpoint schedule
+//! reads `k T`, its integrators and differences use `T`. The trace and the
+//! metrics record the state at the true instant `t_k`. Since `3 s <= T/2` and
+//! `d <= T`, the instants stay in order and at most one command is pending at a
+//! read; the engine cuts the integration exactly at every `t_k` and `t_k + d`
+//! (the design's models keep the nominal timing: jitter is random; the design
+//! reports the phase margin also at the worst-case delay `d + 3 s`). With `s = 0`
+//! nothing is drawn and the run is bit-identical to the unjittered loop.
 //!
 //! The integration is split exactly at `t_k + d`: the plant steps stay on the grid
-//! `t_k + j h` (`h = step_s` divides `T`), and when `t_k + d` falls inside a step,
-//! that step is cut there into two partial steps, integrated like any step (a
-//! located stick/slip event cuts steps the same way). Nothing in the loop allocates
-//! or does I/O: the trace is preallocated.
+//! `k T + j h` (`h = step_s` divides `T`), and when an instant (`t_k + d`, or a
+//! jittered `t_k`) falls inside a step, that step is cut there into two partial
+//! steps, integrated like any step (a located stick/slip event cuts steps the
+//! same way). Nothing in the loop allocates or does I/O: the trace is preallocated.
 
 use std::time::Instant;
 
 use azel_plant::FrictionModel;
+use azel_plant::noise::NoiseSeed;
+use azel_plant::timing::SamplingJitter;
 
 use crate::closed_loop::ClosedLoop;
 pub use crate::command::{CommandSource, Measurements};
@@ -93,37 +112,6 @@ pub fn integrator_for(spec: &RunSpec) -> Integrator {
     )
 }
 
-/// Refuses, before the loop, the non-ideal settings the engine does not
-/// simulate yet (so no run is silently ideal): the current-loop bandwidth and
-/// the sampling jitter.
-///
-/// # Errors
-/// [`SimError::Invalid`] naming the field, with "not simulated yet".
-pub fn refuse_unsimulated(spec: &RunSpec) -> Result<(), SimError> {
-    let not_yet = |field: String, value: f64, what: &str| SimError::Invalid {
-        field,
-        value: value.to_string(),
-        allowed: format!("not simulated yet: {what}; remove the field (ideal) to run"),
-    };
-    if spec.simulation.sampling_jitter_s != 0.0 {
-        return Err(not_yet(
-            "simulation.sampling_jitter_s".into(),
-            spec.simulation.sampling_jitter_s,
-            "random sampling jitter (the engine samples at t_k = k T exactly)",
-        ));
-    }
-    for (name, axis) in azel_plant::AXIS_NAMES.iter().zip(spec.plant.axes()) {
-        if let Some(f) = axis.actuator.current_loop_bandwidth_hz {
-            return Err(not_yet(
-                format!("plant.{name}.actuator.current_loop_bandwidth_hz"),
-                f,
-                "the current loop's lag (the engine applies the commanded torque at once)",
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The amplifier commands as the DAC/PWM realizes them: each axis's command
 /// saturated at its amplifier limit and rounded to its `command_bits` code
 /// (`ActuatorParams::quantize_command`; unchanged for an ideal command).
@@ -170,8 +158,25 @@ pub fn simulate_observed(
     let samples = cost.samples;
     let steps = sim.steps_per_sample();
     let decimation = u64::from(sim.samples_per_trace_row().max(1));
-    refuse_unsimulated(spec)?;
     let mut it = integrator_for(spec);
+    let mut jitter = SamplingJitter::new(sim.sampling_jitter_s, period, NoiseSeed(sim.seed))
+        .map_err(|e| SimError::Invalid {
+            field: format!("simulation.{}", e.field),
+            value: e.value.to_string(),
+            allowed: e.allowed,
+        })?;
+    let jittered = sim.sampling_jitter_s > 0.0;
+    let grid = StepGrid {
+        rate_hz: sim.control_rate_hz,
+        step_s: sim.step_s,
+        steps,
+    };
+    // A command computed at a jittered sample whose instant t_k + d lies beyond
+    // the next sample's reading (at most one).
+    let mut pending: Option<(f64, [f64; 2])> = None;
+    // The instant of the next reading (the integrator's clock reaches it to
+    // within the event tolerance).
+    let mut t_read_next = 0.0;
     let mut sensing = Sensing::new(spec)?;
     let mut trace = usize::try_from(cost.trace_rows)
         .ok()
@@ -199,18 +204,43 @@ pub fn simulate_observed(
     // k T, so the trace's time column reads 0.01, not 1.0000000000000002e-2.
     let rate_hz = sim.control_rate_hz;
     for k in 0..samples {
+        // The controller's clock, k T; the state is read at the true instant.
         let t = k as f64 / rate_hz;
+        let t_read = if jittered { t_read_next } else { t };
         let meas = sensing.measure(spec, &it);
-        stats.record(t, &it, position_mode.then(|| source.setpoint(t)));
+        stats.record(t_read, &it, position_mode.then(|| source.setpoint(t)));
         command = realize_command(spec, source.command(t, &meas));
         if k % decimation == 0 {
-            record(&mut trace, t, &it, &meas, command, source.setpoint(t));
+            record(&mut trace, t_read, &it, &meas, command, source.setpoint(t));
         }
         if k % PROGRESS_STRIDE == 0 {
             progress(k, samples);
         }
-        split.advance(&mut it, held, command, t)?;
-        held = command;
+        if jittered {
+            // The next reading: jittered, except the end of the run.
+            let next = (k + 1) as f64 / rate_hz;
+            let t_next = if k + 1 < samples {
+                next + jitter.next_offset_s()
+            } else {
+                next
+            };
+            if let Some((t_apply, u)) = pending.take() {
+                grid.advance_to(&mut it, held, t_apply)?;
+                held = u;
+            }
+            let t_apply = t_read + sim.computation_delay_s;
+            if t_apply <= t_next {
+                grid.advance_to(&mut it, held, t_apply)?;
+                held = command;
+            } else {
+                pending = Some((t_apply, command));
+            }
+            grid.advance_to(&mut it, held, t_next)?;
+            t_read_next = t_next;
+        } else {
+            split.advance(&mut it, held, command, t)?;
+            held = command;
+        }
     }
     progress(samples, samples);
     let meas = sensing.measure(spec, &it);
@@ -309,6 +339,56 @@ impl DelaySplit {
     }
 }
 
+/// The plant's step grid `k T + j h` (`j = 1..=steps`), along which the jittered
+/// loop integrates between its instants.
+#[derive(Debug, Clone, Copy)]
+struct StepGrid {
+    rate_hz: f64,
+    step_s: f64,
+    steps: u32,
+}
+
+impl StepGrid {
+    /// Instants closer than this are one instant, s (the integrator's event
+    /// time tolerance).
+    const TOL_S: f64 = 1e-12;
+
+    /// Integrates from the integrator's time to `t_end` with `command` held:
+    /// whole grid steps, the one containing `t_end` cut there.
+    fn advance_to(
+        &self,
+        it: &mut Integrator,
+        command: [f64; 2],
+        t_end: f64,
+    ) -> Result<(), SimError> {
+        loop {
+            let t = it.time_s();
+            // Within the tolerance the clock stays where the grid put it.
+            if t_end - t <= Self::TOL_S {
+                return Ok(());
+            }
+            // The grid step after t: period k, step j (ends at k T + j h).
+            let mut k = (t * self.rate_hz).floor();
+            let mut t_k = k / self.rate_hz;
+            let mut j = ((t - t_k) / self.step_s).floor() + 1.0;
+            if t_k + j * self.step_s - t <= Self::TOL_S {
+                j += 1.0;
+            }
+            if j > f64::from(self.steps) {
+                k += 1.0;
+                t_k = k / self.rate_hz;
+                j = 1.0;
+            }
+            let j = j as u32;
+            if t_k + f64::from(j) * self.step_s <= t_end + Self::TOL_S {
+                it.advance_steps(command, t_k, j, j)?;
+            } else {
+                it.advance_until(command, t_end)?;
+            }
+        }
+    }
+}
+
 /// Runs a validated run with its own command source: the controller of a
 /// closed loop, or the prescribed voltages.
 pub fn simulate(spec: &RunSpec) -> Result<RunOutput, SimError> {
@@ -318,7 +398,8 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, SimError> {
     }
 }
 
-/// Appends the current state as one trace row at the sample instant `t_s`.
+/// Appends the current state as one trace row at the sample instant `t_s`
+/// (friction from the torque acting then: the current loop's, of the held command).
 fn record(
     trace: &mut Trace,
     t_s: f64,
@@ -329,8 +410,7 @@ fn record(
 ) {
     let y = it.state();
     let model = it.model();
-    let drive = model.drive_torque_nm(command);
-    let friction = model.friction_torque_nm(y, it.modes(), drive);
+    let friction = model.friction_torque_nm(y, it.modes(), it.drive_torque_nm());
     let w = it.inertial_rates_rad_s();
     let lugre = model.params.friction_model == FrictionModel::Lugre;
     let stuck = |i: usize| {

@@ -118,8 +118,9 @@ pub struct SimulationSettings {
     /// [`MAX_SEED`].
     #[serde(default = "default_seed")]
     pub seed: u64,
-    /// Standard deviation of the random sampling jitter, s (0: none). Refused by
-    /// the engine until it is simulated (`SimError::Invalid` naming the field).
+    /// Standard deviation of the random sampling jitter, s (0: none): sample `k`
+    /// reads the sensors at `k T + delta_k`, `|delta_k| <= 3 s <= T/2`
+    /// (`azel_plant::timing`; the engine's model in `crate::run`).
     #[serde(default)]
     pub sampling_jitter_s: f64,
 }
