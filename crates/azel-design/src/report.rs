@@ -14,7 +14,9 @@
 //! | `cascade_as_built` | outer PI x closed inner loop x gyro (broken at the rate reference) | `C_o C_i P_gyro / (1 + C_i P_tach)` |
 //! | `friction_comp` | PI around `K/(s+a)` x gyro, (14) on the raw plant | [`SampledGyroLoop`] |
 //!
-//! Sampling: the controller's [`Timing`] (sample time and computation delay):
+//! Sampling: the controller's [`Timing`] (sample time and computation delay) and
+//! the axis's current loop (`plant.AXIS.actuator.current_loop_bandwidth_hz`, the lag
+//! `w_c/(s + w_c)` in series with the motor torque, as the simulator runs it):
 //! every `P_*(z)` is the exact ZOH of its plant path with the command applied
 //! `d` after the sample, forward-Euler PIs; the closed-loop poles come from the
 //! state spaces of [`crate::loops`], the same models as [`crate::design`]'s checks.
@@ -216,6 +218,9 @@ pub struct HuntingPrediction {
 pub struct AxisReport {
     /// `azimuth` or `elevation`.
     pub axis: &'static str,
+    /// The axis's current-loop bandwidth in its sampled models, Hz (`None`: ideal).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub current_loop_bandwidth_hz: Option<f64>,
     /// Position plant (6).
     pub position_plant: paper::PositionPlant,
     /// Rate plant `K/(tau s + 1)`.
@@ -235,6 +240,38 @@ pub struct PlatformReport {
     pub computation_delay_s: f64,
     /// `[azimuth, elevation]`.
     pub axes: Vec<AxisReport>,
+    /// With random sampling jitter: the sampled loops again at the worst-case
+    /// delay `d + 3 s` ([`PlatformReport::at_worst_case_delay`]); `None` without jitter.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jitter_worst_case: Option<JitterWorstCase>,
+}
+
+/// The sampled loops at the worst-case computation delay of a jittered loop:
+/// the nominal delay plus the jitter's bound, at most one sample (sampling jitter
+/// is random, so the design keeps the nominal timing; this is its bound).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JitterWorstCase {
+    /// The jitter's bound (3 standard deviations), s.
+    pub jitter_bound_s: f64,
+    /// The delay analysed, `min(d + bound, T)`, s.
+    pub delay_s: f64,
+    /// Every loop of both axes at that delay.
+    pub loops: Vec<WorstCaseLoop>,
+}
+
+/// One loop's sampled figures at the worst-case delay.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstCaseLoop {
+    /// `azimuth` or `elevation`.
+    pub axis: &'static str,
+    /// The loop (module table).
+    pub name: &'static str,
+    /// Stable at that delay.
+    pub stable: bool,
+    /// The sampled phase margin at that delay, deg.
+    pub phase_margin_deg: Option<f64>,
+    /// The nominal sampled phase margin, deg (for comparison).
+    pub nominal_phase_margin_deg: Option<f64>,
 }
 
 impl PlatformReport {
@@ -578,6 +615,8 @@ pub fn axis_report(
     inertial: InertialGains<'_>,
     timing: Timing,
 ) -> Result<AxisReport, DesignError> {
+    // The axis's current loop in series with its motor torque, in every sampled loop.
+    let timing = timing.with_current_loop(axis.actuator.current_loop_bandwidth_hz)?;
     let r = axis.drive.gear_ratio;
     let kt = axis.drive.torque_constant_nm_per_v;
     let fv = axis.friction.viscous_min();
@@ -646,6 +685,7 @@ pub fn axis_report(
     }
     Ok(AxisReport {
         axis: name,
+        current_loop_bandwidth_hz: timing.current_loop_bandwidth_hz,
         position_plant: pp,
         velocity_plant: vp,
         loops,
@@ -725,7 +765,46 @@ pub fn platform_report(
         sample_time_s: timing.sample_time_s,
         computation_delay_s: timing.computation_delay_s,
         axes,
+        jitter_worst_case: None,
     })
+}
+
+impl PlatformReport {
+    /// This report with [`PlatformReport::jitter_worst_case`] filled in: every
+    /// loop analysed again (same plant, gyro and gains) with the computation delay
+    /// `min(d + jitter_bound_s, T)`.
+    ///
+    /// # Errors
+    /// As [`platform_report`].
+    pub fn at_worst_case_delay(
+        mut self,
+        plant: &PlatformParams,
+        gyro: &GyroParams,
+        config: &PlatformConfig<f64>,
+        timing: Timing,
+        jitter_bound_s: f64,
+    ) -> Result<Self, DesignError> {
+        let delay_s = (timing.computation_delay_s + jitter_bound_s).min(timing.sample_time_s);
+        let worst = platform_report(plant, gyro, config, timing.with_delay(delay_s)?)?;
+        let mut loops = Vec::new();
+        for (a, w) in self.axes.iter().zip(&worst.axes) {
+            for (l, lw) in a.loops.iter().zip(&w.loops) {
+                loops.push(WorstCaseLoop {
+                    axis: a.axis,
+                    name: l.name,
+                    stable: lw.sampled.stable,
+                    phase_margin_deg: lw.sampled.phase_margin_deg,
+                    nominal_phase_margin_deg: l.sampled.phase_margin_deg,
+                });
+            }
+        }
+        self.jitter_worst_case = Some(JitterWorstCase {
+            jitter_bound_s,
+            delay_s,
+            loops,
+        });
+        Ok(self)
+    }
 }
 
 #[cfg(test)]

@@ -20,6 +20,14 @@
 //!   each from the augmented exponential at `T - d` and `d`; the state is
 //!   `[x; u[k-1]]`. `d = 0` is the plain ZOH (`Gamma_1 = 0`, returned without the
 //!   extra state) and `d = T` is the ZOH times `z^-1` (`Gamma_0 = 0`).
+//! - The actuator's current loop ([`Timing::current_loop_bandwidth_hz`], `f_c`):
+//!   the torque follows the held command through the first-order lag
+//!   `w_c/(s + w_c)`, `w_c = 2 pi f_c`, in series with the plant input. The delayed
+//!   hold discretizes the plant augmented by that lag, `[x; x_c]' =
+//!   [[A, B], [0, -w_c]] [x; x_c] + [0; w_c] u`, `y = C x + D x_c` (exactly what the
+//!   simulator integrates: `azel_sim`'s current loop is the same exponential), so
+//!   every sampled loop, margin and map built from [`Timing`] includes it; states
+//!   `[x; x_c; u[k-1]]`.
 //! - [`DiscreteTf`]: `G(z) = N(z)/D(z)` with its sample time, e.g. the
 //!   forward-Euler PI `K_p + K_i T/(z - 1)` and a whole-sample delay `z^-n`.
 //!
@@ -49,6 +57,11 @@ pub struct Timing {
     pub sample_time_s: f64,
     /// Computation delay `d`, s.
     pub computation_delay_s: f64,
+    /// The actuator's current-loop bandwidth `f_c`, Hz: the torque lags the
+    /// command by `w_c/(s + w_c)` (module docs). `None`: ideal (the torque is
+    /// the command's at once). Per axis: set by [`Timing::with_current_loop`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current_loop_bandwidth_hz: Option<f64>,
 }
 
 impl Timing {
@@ -71,7 +84,39 @@ impl Timing {
         Ok(Self {
             sample_time_s: t,
             computation_delay_s: d,
+            current_loop_bandwidth_hz: None,
         })
+    }
+
+    /// This timing with the current loop of bandwidth `bandwidth_hz` (`None`:
+    /// ideal) in series with the plant input.
+    ///
+    /// # Errors
+    /// [`DesignError::Invalid`] for a bandwidth that is not positive and finite.
+    pub fn with_current_loop(self, bandwidth_hz: Option<f64>) -> Result<Self, DesignError> {
+        if let Some(f) = bandwidth_hz {
+            error::positive("current_loop_bandwidth_hz", f)?;
+        }
+        Ok(Self {
+            current_loop_bandwidth_hz: bandwidth_hz,
+            ..self
+        })
+    }
+
+    /// This timing with the computation delay `computation_delay_s` instead
+    /// (e.g. the worst case `d + jitter bound`, at most `T`).
+    ///
+    /// # Errors
+    /// As [`Timing::new`].
+    pub fn with_delay(self, computation_delay_s: f64) -> Result<Self, DesignError> {
+        Timing::new(self.sample_time_s, computation_delay_s)?
+            .with_current_loop(self.current_loop_bandwidth_hz)
+    }
+
+    /// The current loop's rate `w_c = 2 pi f_c`, rad/s (`None`: ideal).
+    pub fn current_loop_rate_per_s(&self) -> Option<f64> {
+        self.current_loop_bandwidth_hz
+            .map(|f| core::f64::consts::TAU * f)
     }
 
     /// One whole sample of delay, `d = T` (the command applied at the next sample).
@@ -379,6 +424,22 @@ impl StateSpace {
         })
     }
 
+    /// The system driven through the first-order lag `w/(s + w)` of its input:
+    /// states `[x; x_c]`, `x' = A x + B x_c`, `x_c' = w (u - x_c)`, `y = C x + D x_c`.
+    pub fn with_input_lag(&self, w: f64) -> StateSpace {
+        let n = self.order();
+        let mut a = DMatrix::zeros(n + 1, n + 1);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        a.view_mut((0, n), (n, 1)).copy_from(&self.b);
+        a[(n, n)] = -w;
+        let mut b = DVector::zeros(n + 1);
+        b[n] = w;
+        let mut c = RowDVector::zeros(n + 1);
+        c.columns_mut(0, n).copy_from(&self.c);
+        c[n] = self.d;
+        StateSpace { a, b, c, d: 0.0 }
+    }
+
     /// `(e^{A tau}, int_0^tau e^{A t} dt B)` from one augmented exponential
     /// (`tau = 0` gives `(I, 0)`).
     fn hold_over(&self, tau: f64) -> (DMatrix<f64>, DVector<f64>) {
@@ -402,6 +463,12 @@ impl StateSpace {
     /// # Errors
     /// Never for a valid [`Timing`] (kept fallible like [`StateSpace::c2d_zoh`]).
     pub fn c2d_zoh_delayed(&self, timing: Timing) -> Result<DiscreteSs, DesignError> {
+        if let Some(w) = timing.current_loop_rate_per_s() {
+            return self.with_input_lag(w).c2d_zoh_delayed(Timing {
+                current_loop_bandwidth_hz: None,
+                ..timing
+            });
+        }
         let (t, d) = (timing.sample_time_s, timing.computation_delay_s);
         if d == 0.0 {
             return self.c2d_zoh(t);
@@ -882,6 +949,41 @@ mod tests {
         }
         assert!(Timing::new(t, 1.01 * t).is_err());
         assert!(Timing::new(t, -1e-9).is_err());
+    }
+
+    /// The current loop in series: a unit step of the command into
+    /// `w/(s + w) x 1/s` from rest, applied `d` after the sample at `t = 0`, has
+    /// the closed form `y(t) = tau - (1 - e^{-w tau})/w` with `tau = t - d` (0
+    /// before). The discrete state space of the delayed hold with the lag,
+    /// stepped with `u[k] = 1`, must give it at every sample.
+    #[test]
+    fn zoh_with_the_current_loop_exact() {
+        let t = 1e-3;
+        let integrator = Tf::from_desc(&[1.0], &[1.0, 0.0]).unwrap();
+        for (f_c, d) in [(100.0, 0.0), (500.0, 0.3 * t), (3000.0, t)] {
+            let w = core::f64::consts::TAU * f_c;
+            let tm = Timing::new(t, d)
+                .unwrap()
+                .with_current_loop(Some(f_c))
+                .unwrap();
+            let s = integrator.c2d_zoh_delayed(tm).unwrap();
+            let n = s.ad.nrows();
+            assert_eq!(n, if d == 0.0 { 2 } else { 3 });
+            let mut x = DVector::zeros(n);
+            for k in 0..50 {
+                let tau = (k as f64 * t - d).max(0.0);
+                let want = tau + (-w * tau).exp_m1() / w;
+                let got = (&s.c * &x)[0];
+                assert_close("lagged ramp", got, want, 1e-11, 1e-15);
+                x = &s.ad * &x + &s.bd;
+            }
+        }
+        assert!(
+            Timing::new(t, 0.0)
+                .unwrap()
+                .with_current_loop(Some(0.0))
+                .is_err()
+        );
     }
 
     #[test]

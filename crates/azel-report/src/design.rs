@@ -580,6 +580,7 @@ pub fn fig6_maps(
         let path = dir.join(format!("fig6-map-{}.{ext}", a.axis));
         let path_s = dir.join(format!("fig6-map-sampled-{}.{ext}", a.axis));
         let timing = azel_design::tf::Timing::new(rep.sample_time_s, rep.computation_delay_s)
+            .and_then(|t| t.with_current_loop(a.current_loop_bandwidth_hz))
             .map_err(|e| map_err(e.to_string()))?;
         write_map(&g, l, a.axis, &path, &path_s, opts, timing)?;
         written.push(Fig6Map {

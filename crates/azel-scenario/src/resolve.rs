@@ -115,6 +115,10 @@ pub const MARGIN: &str = "margin-below-target";
 pub const NOT_ANALYSED: &str = "not-analysed";
 /// Warning code: a PI design point outside its stability region.
 pub const OUTSIDE: &str = "outside-stable-region";
+/// Warning code: with sampling jitter, a loop at the worst-case delay
+/// `d + 3 s` (the nominal computation delay plus the jitter's bound) is unstable
+/// or its sampled phase margin falls below its target.
+pub const JITTER_MARGIN: &str = "jitter-margin-below-target";
 
 /// Resolves a validated scenario: designs when asked to (see the module doc).
 ///
@@ -172,9 +176,22 @@ pub fn resolve_with_design(
     };
     let config = platform_config(scenario, control, design.as_ref())?;
     // An analysis that cannot be made does not stop the run: it is a warning.
-    let (analysis, warnings) = match timing(scenario)
-        .and_then(|tm| platform_report(&scenario.plant, &scenario.sensors.gyro, &config, tm))
-    {
+    let jitter_bound_s =
+        azel_plant::timing::JITTER_TRUNCATION_SIGMAS * scenario.simulation.sampling_jitter_s;
+    let (analysis, warnings) = match timing(scenario).and_then(|tm| {
+        let r = platform_report(&scenario.plant, &scenario.sensors.gyro, &config, tm)?;
+        if jitter_bound_s > 0.0 {
+            r.at_worst_case_delay(
+                &scenario.plant,
+                &scenario.sensors.gyro,
+                &config,
+                tm,
+                jitter_bound_s,
+            )
+        } else {
+            Ok(r)
+        }
+    }) {
         Ok(a) => {
             let w = warnings(&a, control);
             (Some(a), w)
@@ -366,6 +383,38 @@ fn warnings(analysis: &PlatformReport, control: &ControlConfig) -> Vec<Warning> 
                     message: format!(
                         "{} {}: sampled phase margin {pm:.1} deg at {ts_ms} ms with a {d_ms} ms computation delay, target {target} deg",
                         axis.axis, l.name
+                    ),
+                });
+            }
+        }
+    }
+    if let Some(worst) = &analysis.jitter_worst_case {
+        let (b_ms, dw_ms) = (worst.jitter_bound_s * 1e3, worst.delay_s * 1e3);
+        for l in &worst.loops {
+            let target = match l.name {
+                "cascade_as_built" => Some(control.targets.outer.phase_margin_deg),
+                "friction_comp" => Some(control.targets.friction_comp.phase_margin_deg),
+                _ => None,
+            };
+            let nominal = l
+                .nominal_phase_margin_deg
+                .map_or("none".to_string(), |p| format!("{p:.1} deg"));
+            if !l.stable {
+                out.push(Warning {
+                    code: JITTER_MARGIN.into(),
+                    message: format!(
+                        "{} {}: unstable sampled at {ts_ms} ms with the worst-case delay {dw_ms:.4} ms ({d_ms} ms computation delay + {b_ms:.4} ms jitter bound; nominal phase margin {nominal})",
+                        l.axis, l.name
+                    ),
+                });
+            } else if let (Some(target), Some(pm)) = (target, l.phase_margin_deg)
+                && pm < target - MARGIN_TOLERANCE_DEG
+            {
+                out.push(Warning {
+                    code: JITTER_MARGIN.into(),
+                    message: format!(
+                        "{} {}: sampled phase margin {pm:.1} deg at the worst-case delay {dw_ms:.4} ms ({d_ms} ms computation delay + {b_ms:.4} ms jitter bound; nominal {nominal}), target {target} deg",
+                        l.axis, l.name
                     ),
                 });
             }

@@ -38,7 +38,20 @@ const SAMPLES: usize = 400;
 /// The paper's scenario, frictionless, at `rate_hz` with `d = fraction T`,
 /// resolved (paper design at that timing), in `mode`.
 fn base(rate_hz: f64, fraction: f64, mode: ControlMode) -> (Scenario, RunSpec, Timing) {
+    base_with(rate_hz, fraction, mode, None)
+}
+
+/// [`base`] with the current loop of bandwidth `current_loop_hz` on both axes; the
+/// timing returned carries it (the design's per-axis sampled models).
+fn base_with(
+    rate_hz: f64,
+    fraction: f64,
+    mode: ControlMode,
+    current_loop_hz: Option<f64>,
+) -> (Scenario, RunSpec, Timing) {
     let mut s = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+    s.plant.azimuth.actuator.current_loop_bandwidth_hz = current_loop_hz;
+    s.plant.elevation.actuator.current_loop_bandwidth_hz = current_loop_hz;
     s.plant.friction_model = FrictionModel::None;
     s.base_motion = azel_plant::BaseMotion::None;
     s.simulation.control_rate_hz = rate_hz;
@@ -49,7 +62,10 @@ fn base(rate_hz: f64, fraction: f64, mode: ControlMode) -> (Scenario, RunSpec, T
     let c = s.control.as_mut().unwrap();
     c.mode = mode;
     let r = resolve(&s).unwrap();
-    let t = azel_scenario::resolve::timing(&s).unwrap();
+    let t = azel_scenario::resolve::timing(&s)
+        .unwrap()
+        .with_current_loop(current_loop_hz)
+        .unwrap();
     (s, r.spec, t)
 }
 
@@ -185,6 +201,65 @@ fn inner_rate_pi_matches_the_design_model() {
         let model = loops::rate_pi(0.0, gain(&s), kp, ki, timing).unwrap();
         mismatch(&spec, &mut src, "az_rate_rad_s", &model, step)
     });
+}
+
+/// The current loop in series with the torque: the simulator evaluates the lag
+/// `T(t) = T_c + (T_0 - T_c) e^{-w_c t}` analytically inside its steps (with
+/// fitted stage torques that integrate it exactly on the rigid axis); the design
+/// discretizes the plant augmented by `w_c/(s + w_c)`. Both exact: they agree to
+/// rounding, for a current loop slower than, near and faster than the sample rate,
+/// with the computation delay inside a step. (The gyro loops are left out here:
+/// the simulator's first-order hold of the gyro input is exact only for a rate
+/// linear over the step, which the lag's transient is not.)
+#[test]
+fn loops_with_the_current_loop_match_the_design_model() {
+    for f_c in [150.0, 600.0, 3000.0] {
+        for (rate, fr) in [(1000.0, 0.3), (1000.0, 1.0), (500.0, 0.0), (250.0, 0.5)] {
+            let (s, mut spec, timing) = base_with(rate, fr, ControlMode::Position, Some(f_c));
+            let g = &mut closed(&mut spec).config.position[0];
+            (
+                g.kp_fine_v_per_rad,
+                g.ki_fine_v_per_rad_s,
+                g.kd_fine_v_s_per_rad,
+            ) = (g.kp_v_per_rad, 0.0, g.kd_v_s_per_rad);
+            let (kp, kd) = (g.kp_v_per_rad, g.kd_v_s_per_rad);
+            position_step(&mut spec, 1e-4, 0.0);
+            let model = loops::position(gain(&s), 0.0, kp, 0.0, kd, timing).unwrap();
+            let mut src = azel_sim::closed_loop::ClosedLoop::new(closed(&mut spec)).unwrap();
+            let e = mismatch(&spec, &mut src, "az_rad", &model, 1e-4);
+            eprintln!("position PD, f_c = {f_c} Hz, {rate} Hz, d = {fr} T: {e:.2e}");
+            assert!(e < 1e-12, "position PD f_c {f_c} {rate} Hz d {fr} T: {e:e}");
+
+            let (s, mut spec, timing) = base_with(rate, fr, ControlMode::Inertial, Some(f_c));
+            let InertialLaw::Cascade(c) = closed(&mut spec).config.inertial else {
+                unreachable!()
+            };
+            let (kp, ki) = (c[0].inner_kp_v_s_per_rad, c[0].inner_ki_v_per_rad);
+            let mut cfg = PidConfig::pi(kp, ki, 1e6, 1.0 / rate);
+            cfg.anti_windup = AntiWindup::None;
+            let pid = PidController::new(cfg).unwrap();
+            let mut src = InnerPi { pid, r: 1e-3 };
+            let model = loops::rate_pi(0.0, gain(&s), kp, ki, timing).unwrap();
+            let radius = model.pole_radius();
+            assert!(radius < 1.0, "f_c {f_c} {rate} Hz d {fr} T: |z| = {radius}");
+            let e = mismatch(&spec, &mut src, "az_rate_rad_s", &model, 1e-3);
+            eprintln!("inner rate PI, f_c = {f_c} Hz, {rate} Hz, d = {fr} T: {e:.2e}");
+            assert!(e < 1e-12, "inner PI f_c {f_c} {rate} Hz d {fr} T: {e:e}");
+            // The lag is felt: the ideal model differs.
+            let ideal = Timing::new(timing.sample_time_s, timing.computation_delay_s).unwrap();
+            let m0 = loops::rate_pi(0.0, gain(&s), kp, ki, ideal).unwrap();
+            let gap = model
+                .step_response(SAMPLES)
+                .iter()
+                .zip(m0.step_response(SAMPLES))
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                gap > 1e-4,
+                "f_c {f_c}: the lag changes the response by {gap:e}"
+            );
+        }
+    }
 }
 
 fn rate_step(spec: &mut RunSpec, step: f64) {

@@ -668,6 +668,14 @@ pub fn paper_design(
             axis: AXES[i],
             out: &mut provenance,
         };
+        // The axis's current loop in series with its torque in every sampled check.
+        let timing = timing
+            .with_current_loop(plant.axes()[i].actuator.current_loop_bandwidth_hz)
+            .map_err(|source| PaperDesignError::Step {
+                axis: AXES[i],
+                step: "current loop",
+                source,
+            })?;
         design_one_axis(plant.axes()[i], j_max[i], gyro, targets, timing, &mut rec)
     };
     let az = design_axis(0)?;
