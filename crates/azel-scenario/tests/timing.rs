@@ -143,3 +143,105 @@ fn the_paper_inertial_scenario_at_lower_rates_is_designed_for_them() {
         }
     }
 }
+
+/// Sampling jitter is random: the design keeps the nominal timing, and the
+/// analysis repeats every loop at the worst-case delay `d + 3 s`. That analysis
+/// is the report of the same gains with the computation delay set to `d + 3 s`
+/// (computed here directly), and the `jitter-margin-below-target` warning is
+/// given exactly for the targeted loops whose margin there falls short (or that
+/// are unstable there).
+#[test]
+fn jitter_is_checked_at_the_worst_case_delay() {
+    use azel_design::report::platform_report;
+    use azel_scenario::resolve::JITTER_MARGIN;
+    for sigma in [1e-6, 1.5e-4] {
+        let mut s = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+        s.simulation.sampling_jitter_s = sigma;
+        let r = resolve(&s).unwrap();
+        let a = r.analysis.as_ref().unwrap();
+        // The nominal timing is unchanged.
+        assert_eq!(a.computation_delay_s, s.simulation.computation_delay_s);
+        let worst = a.jitter_worst_case.as_ref().expect("analysed");
+        let d_worst = s.simulation.computation_delay_s + 3.0 * sigma;
+        assert_eq!(worst.delay_s, d_worst);
+        let tm = azel_scenario::resolve::timing(&s).unwrap();
+        let direct = platform_report(
+            &s.plant,
+            &s.sensors.gyro,
+            &r.spec.closed_loop().unwrap().config,
+            azel_design::tf::Timing::new(tm.sample_time_s, d_worst).unwrap(),
+        )
+        .unwrap();
+        let target = s.control.as_ref().unwrap().targets.outer.phase_margin_deg;
+        let mut expected = 0;
+        for (l, (axis, dl)) in worst.loops.iter().zip(
+            direct
+                .axes
+                .iter()
+                .flat_map(|a| a.loops.iter().map(move |l| (a.axis, l))),
+        ) {
+            assert_eq!((l.axis, l.name), (axis, dl.name));
+            assert_eq!(l.phase_margin_deg, dl.sampled.phase_margin_deg);
+            assert_eq!(l.stable, dl.sampled.stable);
+            let short = l.name == "cascade_as_built"
+                && l.phase_margin_deg.is_some_and(|pm| pm < target - 0.5);
+            if !l.stable || short {
+                expected += 1;
+            }
+        }
+        let got = r
+            .warnings
+            .iter()
+            .filter(|w| w.code == JITTER_MARGIN)
+            .count();
+        eprintln!(
+            "jitter {sigma:e} s: worst-case delay {d_worst:e} s, {got} warnings: {:?}",
+            r.warnings
+        );
+        assert_eq!(got, expected);
+        if sigma > 1e-5 {
+            // Half a sample more delay costs the cascade its margin target.
+            assert!(got > 0);
+        } else {
+            assert_eq!(got, 0);
+        }
+    }
+}
+
+/// The current loop is in the design's sampled models: a slow one (80 Hz)
+/// lowers the sampled phase margin of the inner rate loop by about the lag's
+/// phase at the crossover, `atan(w_gc / w_c)` (the lag's gain there is within
+/// 1 % of one, so the crossover barely moves); the gains are the same.
+#[test]
+fn the_current_loop_lag_is_in_the_sampled_margins() {
+    use azel_design::report::platform_report;
+    let s = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+    let r = resolve(&s).unwrap();
+    let cfg = r.spec.closed_loop().unwrap().config;
+    let tm = azel_scenario::resolve::timing(&s).unwrap();
+    let mut lagged = s.plant;
+    let f_c = 80.0;
+    lagged.azimuth.actuator.current_loop_bandwidth_hz = Some(f_c);
+    let ideal = platform_report(&s.plant, &s.sensors.gyro, &cfg, tm).unwrap();
+    let with = platform_report(&lagged, &s.sensors.gyro, &cfg, tm).unwrap();
+    let inner = |rep: &azel_design::report::PlatformReport, i: usize| {
+        rep.axes[i]
+            .loops
+            .iter()
+            .find(|l| l.name == "inner_rate_pi")
+            .unwrap()
+            .sampled
+            .clone()
+    };
+    let (l0, l1) = (inner(&ideal, 0), inner(&with, 0));
+    let w_gc = l1.gain_crossover_rad_s.unwrap();
+    let lag_deg = (w_gc / (std::f64::consts::TAU * f_c)).atan().to_degrees();
+    let loss = l0.phase_margin_deg.unwrap() - l1.phase_margin_deg.unwrap();
+    eprintln!(
+        "inner PI: w_gc {w_gc:.1} rad/s, margin loss {loss:.3} deg, atan(w_gc/w_c) {lag_deg:.3} deg"
+    );
+    assert!((loss / lag_deg - 1.0).abs() < 0.05, "{loss} vs {lag_deg}");
+    // The elevation has no current loop: unchanged.
+    assert_eq!(inner(&ideal, 1), inner(&with, 1));
+    assert_eq!(with.axes[0].current_loop_bandwidth_hz, Some(f_c));
+}

@@ -7,10 +7,13 @@
 //! - the paper's 160 s inertial LuGre scenario (`fig10-inertial-lugre`) closed
 //!   loop: sensors, controller step and plant, as `simulate` runs it, and the
 //!   whole `simulate` call (trace and metrics included);
-//! - the same scenario with the consumer-MEMS gyro (`fig10-inertial-lugre-consumer-mems`)
-//!   and the other error sources on (tachometer noise and ripple, encoder counts
-//!   and interpolation error, 12-bit commands, torque ripple and cogging), whose
-//!   cost relative to the ideal run is printed (issue 11: at most 15 % more).
+//! - the same scenario with error sources on, each group's cost relative to the
+//!   ideal run printed as a ratio of the best of several wall times (issue 11's
+//!   budget: every sensor error on costs at most 15 % more): the sensor errors
+//!   (consumer-MEMS gyro, tachometer noise and ripple, encoder counts and
+//!   interpolation error), the actuator errors (12-bit commands, torque ripple and
+//!   cogging), both, and the timing models (a 2 kHz current loop and 5 us of
+//!   sampling jitter, through `simulate`, against the ideal `simulate`).
 //!
 //! Run: `cargo bench -p azel-sim --bench simulation`.
 
@@ -98,8 +101,9 @@ fn run_loop(s: &Scenario) -> u64 {
     it.stats().derivative_evaluations
 }
 
-/// Turns on every error source the engine simulates besides the gyro's.
-fn every_error_on(s: &mut Scenario) {
+/// Turns on the sensor errors besides the gyro's (the consumer-MEMS scenario
+/// carries those).
+fn sensor_errors_on(s: &mut Scenario) {
     s.sensors.tachometer.noise_density_rad_s_per_rt_hz = 1e-4;
     s.sensors.tachometer.ripple_fraction = 0.02;
     s.sensors.tachometer.ripple_cycles_per_rev = 36.0;
@@ -107,6 +111,10 @@ fn every_error_on(s: &mut Scenario) {
     s.sensors.encoder.lines_per_rev = 4096;
     s.sensors.encoder.interpolation_error_rad = 5e-6;
     s.sensors.encoder.interpolation_harmonic = 2;
+}
+
+/// Turns on the actuator errors: command resolution, torque ripple, cogging.
+fn actuator_errors_on(s: &mut Scenario) {
     for axis in [&mut s.plant.azimuth, &mut s.plant.elevation] {
         axis.actuator.command_bits = 12;
         axis.actuator.torque_ripple_fraction = 0.02;
@@ -136,42 +144,120 @@ fn run_closed_loop(s: &RunSpec) -> f64 {
     black_box(it.state()[0])
 }
 
+/// The best of `n` wall times of `f`, s (the least disturbed by other load).
+fn best_of(n: usize, mut f: impl FnMut()) -> f64 {
+    (0..n)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Interleaved rounds of the cost comparison.
+const ROUNDS: usize = 5;
+
+fn resolved(s: &Scenario) -> RunSpec {
+    azel_scenario::resolve(s).unwrap().spec
+}
+
 fn bench(c: &mut Criterion) {
     let paper = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
     // The gains are designed once, outside the timed loop (as a campaign does).
     let t0 = Instant::now();
-    let resolved = azel_scenario::resolve(&paper).unwrap();
-    let spec = &resolved.spec;
+    let resolved_paper = azel_scenario::resolve(&paper).unwrap();
+    let spec = &resolved_paper.spec;
     println!(
         "paper design and its analysis (resolve): {:.3} s",
         t0.elapsed().as_secs_f64()
     );
-    let t0 = Instant::now();
-    run_closed_loop(spec);
-    let wall = t0.elapsed().as_secs_f64();
+    // The error groups, each on the paper scenario.
+    let mems = builtin("fig10-inertial-lugre-consumer-mems")
+        .unwrap()
+        .load()
+        .unwrap();
+    let mut sensors = mems.clone();
+    sensor_errors_on(&mut sensors);
+    let mut actuator = paper.clone();
+    actuator_errors_on(&mut actuator);
+    let mut every = sensors.clone();
+    actuator_errors_on(&mut every);
+    let groups = [
+        ("sensor errors", "sensors", resolved(&sensors)),
+        ("actuator errors", "actuator", resolved(&actuator)),
+        (
+            "every sensor and actuator error",
+            "every_error",
+            resolved(&every),
+        ),
+    ];
+    // The timing models run through the engine's sample loop (`simulate`).
+    let mut timing = paper.clone();
+    timing.simulation.sampling_jitter_s = 5e-6;
+    for axis in [&mut timing.plant.azimuth, &mut timing.plant.elevation] {
+        axis.actuator.current_loop_bandwidth_hz = Some(2000.0);
+    }
+    let timing_spec = resolved(&timing);
+    // Interleaved rounds, the best wall time of each configuration: the machine
+    // is shared, and the least disturbed run is the cost.
+    let mut best = [f64::INFINITY; 5];
+    for _ in 0..ROUNDS {
+        best[0] = best[0].min(best_of(1, || {
+            run_closed_loop(spec);
+        }));
+        for (g, (_, _, s)) in groups.iter().enumerate() {
+            best[g + 1] = best[g + 1].min(best_of(1, || {
+                run_closed_loop(s);
+            }));
+        }
+        best[4] = best[4].min(best_of(1, || {
+            azel_sim::simulate(&timing_spec).unwrap();
+        }));
+    }
+    let wall = best[0];
     println!(
         "fig10-inertial-lugre closed loop: 160 s in {wall:.3} s: {:.0} simulated s per wall s, 0 allocations in the loop",
         paper.duration_s / wall
     );
+    let n = azel_sim::simulate(spec).unwrap().summary.numerics;
+    println!(
+        "ideal: {} friction events, {} trial steps, {} accepted",
+        n.events,
+        n.derivative_evaluations / 4,
+        n.steps
+    );
+    for (g, (what, _, s)) in groups.iter().enumerate() {
+        let w = best[g + 1];
+        let n = azel_sim::simulate(s).unwrap().summary.numerics;
+        let events = n.events;
+        println!(
+            "with the {what} on: 160 s in {w:.3} s, {:.3} x the ideal ({:+.1} %), {events} friction events, {} trial steps, {} accepted, 0 allocations in the loop",
+            n.derivative_evaluations / 4,
+            n.steps,
+            w / wall,
+            100.0 * (w / wall - 1.0)
+        );
+    }
+    let w0 = best_of(ROUNDS, || {
+        azel_sim::simulate(spec).unwrap();
+    });
+    let w1 = best[4];
+    println!(
+        "simulate with a 2 kHz current loop and 5 us jitter: {w1:.3} s against {w0:.3} s ideal, {:.3} x ({:+.1} %)",
+        w1 / w0,
+        100.0 * (w1 / w0 - 1.0)
+    );
     c.bench_function("closed_loop_fig10_lugre_160s", |b| {
         b.iter(|| run_closed_loop(spec))
     });
-    let mut noisy = builtin("fig10-inertial-lugre-consumer-mems")
-        .unwrap()
-        .load()
-        .unwrap();
-    every_error_on(&mut noisy);
-    let noisy_resolved = azel_scenario::resolve(&noisy).unwrap();
-    let noisy_spec = &noisy_resolved.spec;
-    let t0 = Instant::now();
-    run_closed_loop(noisy_spec);
-    let wall_noisy = t0.elapsed().as_secs_f64();
-    println!(
-        "with every sensor and actuator error on: 160 s in {wall_noisy:.3} s ({:+.1} % against the ideal sensors), 0 allocations in the loop",
-        100.0 * (wall_noisy / wall - 1.0)
-    );
-    c.bench_function("closed_loop_fig10_lugre_every_error_160s", |b| {
-        b.iter(|| run_closed_loop(noisy_spec))
+    for (_, id, s) in &groups {
+        c.bench_function(&format!("closed_loop_fig10_lugre_{id}_160s"), |b| {
+            b.iter(|| run_closed_loop(s))
+        });
+    }
+    c.bench_function("simulate_fig10_lugre_timing_160s", |b| {
+        b.iter(|| azel_sim::simulate(&timing_spec).unwrap())
     });
     c.bench_function("simulate_fig10_lugre_160s", |b| {
         b.iter(|| azel_sim::simulate(spec).unwrap())

@@ -54,6 +54,11 @@ use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
 const EVENT_TIME_TOL_S: f64 = 1e-12;
+/// Bracket of a velocity reversal located from its Hermite estimate, s: the
+/// reversal is taken within this much past the zero of the velocity (the kink
+/// of the law then falls 1e-10 s off the step boundary: a local error of order
+/// `1e-20` in the rate).
+const REVERSAL_BRACKET_S: f64 = 1e-10;
 /// A bristle deflection beyond this is taken as divergence, rad.
 const MAX_BRISTLE_RAD: f64 = 1.0;
 
@@ -309,7 +314,7 @@ impl Integrator {
         // best single value over the step (a start-of-step value misses most of the
         // change of lambda during a breakaway).
         // The stages take sin/cos of the angles by angle addition from y0's.
-        let trig = AngleTrig::at(y0);
+        let trig = AngleTrig::with_harmonics(y0, &m.params);
         let f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
         let mut y_mid = *y0;
         y_mid[V] += 0.5 * s * f0[V];
@@ -419,7 +424,7 @@ impl Integrator {
             if g1 >= 0.0 {
                 continue;
             }
-            let (s_hit, y_hit) = self.locate(axis, s, g1, *y1);
+            let (s_hit, y_hit) = self.locate(axis, kind, s, g1, *y1);
             if best.as_ref().is_none_or(|b| s_hit < b.2) {
                 best = Some((axis, kind, s_hit, y_hit));
             }
@@ -430,14 +435,102 @@ impl Integrator {
         best
     }
 
+    /// Where the velocity of `axis` crosses zero within a trial step of length
+    /// `s` ending in `y1`, estimated from the cubic Hermite interpolant of the
+    /// velocity through its values and accelerations at both ends (two derivative
+    /// evaluations, no trial step; error `O(s^4)`); `None` without a sign change.
+    fn reversal_estimate(&mut self, axis: usize, s: f64, y1: &[f64; N]) -> Option<f64> {
+        let (v0, v1) = (self.y[V + axis], y1[V + axis]);
+        if v0 == 0.0 || v0.signum() == v1.signum() {
+            return None;
+        }
+        self.stats.derivative_evaluations += 2;
+        let m = &self.model;
+        let trig = AngleTrig::with_harmonics(&self.y, &m.params);
+        let t1 = self.t + s;
+        let base1 = if self.base_end.0 == t1 {
+            self.base_end.1
+        } else {
+            m.base.at(t1)
+        };
+        let a0 = m.derivative_with(
+            &self.y,
+            &self.modes,
+            self.torque_at(self.t),
+            &self.base_now,
+            &trig,
+        )[V + axis]
+            * s;
+        let a1 =
+            m.derivative_with(y1, &self.modes, self.torque_at(t1), &base1, &trig)[V + axis] * s;
+        let p = |u: f64| {
+            let (u2, u3) = (u * u, u * u * u);
+            (2.0 * u3 - 3.0 * u2 + 1.0) * v0
+                + (u3 - 2.0 * u2 + u) * a0
+                + (3.0 * u2 - 2.0 * u3) * v1
+                + (u3 - u2) * a1
+        };
+        // Bisection on the cubic (cheap: no plant evaluation), to 2^-50 of the step.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if p(mid).signum() == v0.signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi) * s)
+    }
+
     /// Bracketed root search for the event of `axis` over the step length: returns
     /// the step length just past the crossing and the state there.
-    fn locate(&mut self, axis: usize, s: f64, g_end: f64, y_end: [f64; N]) -> (f64, [f64; N]) {
+    ///
+    /// A velocity reversal is first tried at its Hermite estimate
+    /// ([`Integrator::reversal_estimate`]): when the estimate and a point
+    /// [`REVERSAL_BRACKET_S`] beyond it bracket the zero (the usual case: two trial
+    /// steps instead of about seven), that bracket is the answer; otherwise the
+    /// search goes on from the bracket so narrowed (Illinois regula falsi to
+    /// [`EVENT_TIME_TOL_S`]).
+    fn locate(
+        &mut self,
+        axis: usize,
+        kind: Event,
+        s: f64,
+        g_end: f64,
+        y_end: [f64; N],
+    ) -> (f64, [f64; N]) {
         let g0 = self
             .event_value(axis, &self.y, self.t)
             .map_or(0.0, |(_, g)| g.max(0.0));
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
+        if kind == Event::Reversal
+            && let Some(m) = self.reversal_estimate(axis, s, &y_end)
+        {
+            let eps = REVERSAL_BRACKET_S;
+            // Probe the estimate, then the point eps beyond it on the side of the zero.
+            let mut probe = m;
+            for _ in 0..2 {
+                if probe <= lo || probe >= hi {
+                    break;
+                }
+                let y_m = self.trial_step(probe);
+                let g_m = self
+                    .event_value(axis, &y_m, self.t + probe)
+                    .map_or(0.0, |(_, g)| g);
+                if g_m < 0.0 {
+                    (hi, g_hi, y_hi) = (probe, g_m, y_m);
+                    probe -= eps;
+                } else {
+                    (lo, g_lo) = (probe, g_m);
+                    probe += eps;
+                }
+            }
+            if hi - lo <= eps * (1.0 + 1e-6) {
+                return (hi, y_hi);
+            }
+        }
         let mut side = 0i8;
         for _ in 0..100 {
             if hi - lo <= EVENT_TIME_TOL_S {

@@ -26,10 +26,54 @@ pub const PHI: usize = 6;
 /// series, exact to rounding for increments up to 0.01 rad (the series' next terms
 /// are below 1e-23); beyond, evaluated directly. Within one integrator step the
 /// angles move by far less, so the stages cost no trigonometric call.
+///
+/// The same holds for the actuator's ripple and cogging harmonics `sin(n q)`
+/// ([`AngleTrig::with_harmonics`]): the increment is `n (q - q_0)`, up to 0.1 rad
+/// by a longer series (next terms below 1e-22), so a stage costs no `sin` for
+/// them either (four `sin_cos` per step instead of sixteen `sin`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AngleTrig {
     angle0: [f64; 2],
     sin_cos0: [(f64, f64); 2],
+    /// Per axis, `[ripple, cogging]`: cycles per revolution `n` and
+    /// `(sin, cos)(n q_0)` (`n = 0`: the term is off).
+    harmonics: [[(f64, (f64, f64)); 2]; 2],
+}
+
+/// `sin` and `cos` of a small increment `d` (`|d| <= 0.01`) from their series.
+#[inline]
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    (sd, cd)
+}
+
+/// `sin` of an increment `d` with `|d| <= 0.1` from its series to `d^13`
+/// (the next term, `d^15/15!`, is below 1e-27).
+#[inline]
+fn small_sin_wide(d: f64) -> f64 {
+    let d2 = d * d;
+    d * (1.0
+        - d2 / 6.0
+            * (1.0
+                - d2 / 20.0
+                    * (1.0
+                        - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
+}
+
+/// `cos` of an increment `d` with `|d| <= 0.1` from its series to `d^14`.
+#[inline]
+fn small_cos_wide(d: f64) -> f64 {
+    let d2 = d * d;
+    1.0 - d2 / 2.0
+        * (1.0
+            - d2 / 12.0
+                * (1.0
+                    - d2 / 30.0
+                        * (1.0
+                            - d2 / 56.0
+                                * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0 * (1.0 - d2 / 182.0))))))
 }
 
 impl AngleTrig {
@@ -39,7 +83,42 @@ impl AngleTrig {
         AngleTrig {
             angle0: [y[Q], y[Q + 1]],
             sin_cos0: [y[Q].sin_cos(), y[Q + 1].sin_cos()],
+            harmonics: [[(0.0, (0.0, 1.0)); 2]; 2],
         }
+    }
+
+    /// Reference values at the angles of `y`, with the ripple and cogging
+    /// harmonics of `params`' actuators (those with a non-zero amplitude).
+    #[inline]
+    pub fn with_harmonics(y: &[f64; N], params: &PlatformParams) -> Self {
+        let mut t = Self::at(y);
+        for (i, axis) in params.axes().iter().enumerate() {
+            let a = &axis.actuator;
+            let on = [
+                (a.torque_ripple_fraction, a.torque_ripple_cycles_per_rev),
+                (a.cogging_amplitude_nm, a.cogging_cycles_per_rev),
+            ];
+            for (h, (amplitude, n)) in on.into_iter().enumerate() {
+                if amplitude > 0.0 && n != 0.0 {
+                    t.harmonics[i][h] = (n, (n * y[Q + i]).sin_cos());
+                }
+            }
+        }
+        t
+    }
+
+    /// `sin(n q)` of harmonic `h` (0: ripple, 1: cogging) of axis `i` at `angle`.
+    #[inline]
+    pub fn harmonic_sin(&self, i: usize, h: usize, angle: f64) -> f64 {
+        let (n, (s0, c0)) = self.harmonics[i][h];
+        if n == 0.0 {
+            return 0.0;
+        }
+        let d = n * (angle - self.angle0[i]);
+        if d.abs() > 0.1 {
+            return (n * angle).sin();
+        }
+        s0 * small_cos_wide(d) + c0 * small_sin_wide(d)
     }
 
     /// `(sin, cos)` of angle `i` (0: psi, 1: theta) at the value `angle`.
@@ -49,9 +128,7 @@ impl AngleTrig {
         if d.abs() > 0.01 {
             return angle.sin_cos();
         }
-        let d2 = d * d;
-        let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-        let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+        let (sd, cd) = small_sin_cos(d);
         let (s0, c0) = self.sin_cos0[i];
         (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
     }
@@ -185,8 +262,31 @@ impl PlantModel {
             trig.sin_cos(1, y[Q + 1]),
             [y[V], y[V + 1]],
         );
-        let net = rb.net_torque_nm(self.shaft_torque_nm(y, drive_nm));
         let axes = self.params.axes();
+        // Ripple and cogging from the reference harmonics (`AngleTrig` docs);
+        // with `AngleTrig::at` (no harmonics) as `shaft_torque_nm`.
+        let shaft = [0, 1].map(|i| {
+            let a = &axes[i].actuator;
+            let mut t = drive_nm[i];
+            if a.torque_ripple_fraction > 0.0 {
+                let s = if trig.harmonics[i][0].0 != 0.0 {
+                    trig.harmonic_sin(i, 0, y[Q + i])
+                } else {
+                    (a.torque_ripple_cycles_per_rev * y[Q + i]).sin()
+                };
+                t += drive_nm[i] * a.torque_ripple_fraction * s;
+            }
+            if a.cogging_amplitude_nm > 0.0 {
+                let s = if trig.harmonics[i][1].0 != 0.0 {
+                    trig.harmonic_sin(i, 1, y[Q + i])
+                } else {
+                    (a.cogging_cycles_per_rev * y[Q + i]).sin()
+                };
+                t += a.cogging_amplitude_nm * s;
+            }
+            t
+        });
+        let net = rb.net_torque_nm(shaft);
         let mut dy = [0.0; N];
         for i in 0..2 {
             let f = &axes[i].friction;
@@ -224,6 +324,37 @@ impl PlantModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The harmonics by angle addition equal `sin(n q)` evaluated directly, to
+    /// the rounding of the argument `n q` (a few ulps of `n q`).
+    #[test]
+    fn harmonics_by_angle_addition_match_sin() {
+        let mut p = PlatformParams::paper(azel_plant::FrictionModel::None);
+        p.azimuth.actuator.torque_ripple_fraction = 0.02;
+        p.azimuth.actuator.torque_ripple_cycles_per_rev = 24.0;
+        p.elevation.actuator.cogging_amplitude_nm = 0.1;
+        p.elevation.actuator.cogging_cycles_per_rev = 48.5;
+        let mut y = [0.0; N];
+        for a0 in [-3.0, -0.4, 0.0, 0.4, 1.5, 2.9] {
+            y[Q] = a0;
+            y[Q + 1] = -a0;
+            let t = AngleTrig::with_harmonics(&y, &p);
+            for d in [
+                -3e-3, -1e-3, -1e-4, -1e-7, 0.0, 1e-9, 1e-5, 2e-4, 2.05e-3, 0.05,
+            ] {
+                let s = t.harmonic_sin(0, 0, a0 + d);
+                let want = (24.0 * (a0 + d)).sin();
+                assert!((s - want).abs() < 2e-14, "ripple {a0} + {d}: {s} vs {want}");
+                let s = t.harmonic_sin(1, 1, -a0 + d);
+                let want = (48.5 * (-a0 + d)).sin();
+                assert!(
+                    (s - want).abs() < 2e-14,
+                    "cogging {a0} + {d}: {s} vs {want}"
+                );
+                assert_eq!(t.harmonic_sin(0, 1, a0 + d), 0.0);
+            }
+        }
+    }
 
     #[test]
     fn angle_addition_matches_sin_cos_to_rounding() {
