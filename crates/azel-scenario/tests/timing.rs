@@ -231,7 +231,6 @@ fn the_current_loop_lag_is_in_the_sampled_margins() {
             .find(|l| l.name == "inner_rate_pi")
             .unwrap()
             .sampled
-            .clone()
     };
     let (l0, l1) = (inner(&ideal, 0), inner(&with, 0));
     let w_gc = l1.gain_crossover_rad_s.unwrap();

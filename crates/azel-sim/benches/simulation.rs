@@ -8,7 +8,8 @@
 //!   loop: sensors, controller step and plant, as `simulate` runs it, and the
 //!   whole `simulate` call (trace and metrics included);
 //! - the same scenario with error sources on, each group's cost relative to the
-//!   ideal run printed as a ratio of the best of several wall times (issue 11's
+//!   ideal run printed as a ratio of the best of several CPU times of interleaved
+//!   runs (the thread's time on a CPU: the machine is shared) (issue 11's
 //!   budget: every sensor error on costs at most 15 % more): the sensor errors
 //!   (consumer-MEMS gyro, tachometer noise and ripple, encoder counts and
 //!   interpolation error), the actuator errors (12-bit commands, torque ripple and
@@ -144,13 +145,24 @@ fn run_closed_loop(s: &RunSpec) -> f64 {
     black_box(it.state()[0])
 }
 
-/// The best of `n` wall times of `f`, s (the least disturbed by other load).
+/// This thread's CPU time, s: from `/proc/thread-self/schedstat` (time on a CPU,
+/// ns) on Linux, so a machine shared with other builds does not count their
+/// time; the wall clock elsewhere.
+fn cpu_time_s(wall0: Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or_else(|| wall0.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+}
+
+/// The best of `n` CPU times of `f`, s (the least disturbed by other load).
 fn best_of(n: usize, mut f: impl FnMut()) -> f64 {
+    let origin = Instant::now();
     (0..n)
         .map(|_| {
-            let t0 = Instant::now();
+            let t0 = cpu_time_s(origin);
             f();
-            t0.elapsed().as_secs_f64()
+            cpu_time_s(origin) - t0
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -199,7 +211,7 @@ fn bench(c: &mut Criterion) {
         axis.actuator.current_loop_bandwidth_hz = Some(2000.0);
     }
     let timing_spec = resolved(&timing);
-    // Interleaved rounds, the best wall time of each configuration: the machine
+    // Interleaved rounds, the best CPU time of each configuration: the machine
     // is shared, and the least disturbed run is the cost.
     let mut best = [f64::INFINITY; 5];
     for _ in 0..ROUNDS {
@@ -217,7 +229,7 @@ fn bench(c: &mut Criterion) {
     }
     let wall = best[0];
     println!(
-        "fig10-inertial-lugre closed loop: 160 s in {wall:.3} s: {:.0} simulated s per wall s, 0 allocations in the loop",
+        "fig10-inertial-lugre closed loop: 160 s in {wall:.3} s of CPU: {:.0} simulated s per CPU s, 0 allocations in the loop",
         paper.duration_s / wall
     );
     let n = azel_sim::simulate(spec).unwrap().summary.numerics;
@@ -233,10 +245,10 @@ fn bench(c: &mut Criterion) {
         let events = n.events;
         println!(
             "with the {what} on: 160 s in {w:.3} s, {:.3} x the ideal ({:+.1} %), {events} friction events, {} trial steps, {} accepted, 0 allocations in the loop",
+            w / wall,
+            100.0 * (w / wall - 1.0),
             n.derivative_evaluations / 4,
             n.steps,
-            w / wall,
-            100.0 * (w / wall - 1.0)
         );
     }
     let w0 = best_of(ROUNDS, || {

@@ -54,11 +54,17 @@ use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
 const EVENT_TIME_TOL_S: f64 = 1e-12;
-/// Bracket of a velocity reversal located from its Hermite estimate, s: the
-/// reversal is taken within this much past the zero of the velocity (the kink
-/// of the law then falls 1e-10 s off the step boundary: a local error of order
-/// `1e-20` in the rate).
-const REVERSAL_BRACKET_S: f64 = 1e-10;
+/// Bracket of a LuGre velocity reversal located from its Hermite estimate, s:
+/// the reversal is taken within this much past the zero of the velocity. LuGre
+/// is continuous at `v = 0` (only its derivative kinks), so the kink falling this
+/// far off the step boundary, where the velocity is `|a| delta`, costs a local
+/// error of order `jump x |a| delta^2`, far below the step's own
+/// (`tests/convergence.rs` keeps the fourth order down to 1e-12 rad).
+const LUGRE_REVERSAL_BRACKET_S: f64 = 1e-9;
+/// The same for the static law, whose arrival at rest sets the velocity to zero
+/// and decides sticking there: located ten times tighter than the step's error
+/// needs (`tests/convergence.rs`).
+const STATIC_REVERSAL_BRACKET_S: f64 = 1e-10;
 /// A bristle deflection beyond this is taken as divergence, rad.
 const MAX_BRISTLE_RAD: f64 = 1.0;
 
@@ -438,8 +444,9 @@ impl Integrator {
     /// Where the velocity of `axis` crosses zero within a trial step of length
     /// `s` ending in `y1`, estimated from the cubic Hermite interpolant of the
     /// velocity through its values and accelerations at both ends (two derivative
-    /// evaluations, no trial step; error `O(s^4)`); `None` without a sign change.
-    fn reversal_estimate(&mut self, axis: usize, s: f64, y1: &[f64; N]) -> Option<f64> {
+    /// evaluations, no trial step; error `O(s^4)`), with the interpolant's slope
+    /// there (rad/s^2); `None` without a sign change.
+    fn reversal_estimate(&mut self, axis: usize, s: f64, y1: &[f64; N]) -> Option<(f64, f64)> {
         let (v0, v1) = (self.y[V + axis], y1[V + axis]);
         if v0 == 0.0 || v0.signum() == v1.signum() {
             return None;
@@ -480,18 +487,26 @@ impl Integrator {
                 hi = mid;
             }
         }
-        Some(0.5 * (lo + hi) * s)
+        let u = 0.5 * (lo + hi);
+        // The interpolant's slope there, rad/s^2.
+        let (u2, u1) = (u * u, u);
+        let dp = (6.0 * u2 - 6.0 * u1) * v0
+            + (3.0 * u2 - 4.0 * u1 + 1.0) * a0
+            + (6.0 * u1 - 6.0 * u2) * v1
+            + (3.0 * u2 - 2.0 * u1) * a1;
+        Some((u * s, dp / s))
     }
 
     /// Bracketed root search for the event of `axis` over the step length: returns
     /// the step length just past the crossing and the state there.
     ///
     /// A velocity reversal is first tried at its Hermite estimate
-    /// ([`Integrator::reversal_estimate`]): when the estimate and a point
-    /// [`REVERSAL_BRACKET_S`] beyond it bracket the zero (the usual case: two trial
-    /// steps instead of about seven), that bracket is the answer; otherwise the
-    /// search goes on from the bracket so narrowed (Illinois regula falsi to
-    /// [`EVENT_TIME_TOL_S`]).
+    /// ([`Integrator::reversal_estimate`]) and refined by Newton steps with the
+    /// interpolant's slope: a trial past the zero by less than
+    /// [`LUGRE_REVERSAL_BRACKET_S`] (static law: [`STATIC_REVERSAL_BRACKET_S`])
+    /// (its velocity over the slope) is the answer (usually one or two trial steps
+    /// instead of about seven); otherwise the search goes on from the bracket so
+    /// narrowed (Illinois regula falsi to [`EVENT_TIME_TOL_S`]).
     fn locate(
         &mut self,
         axis: usize,
@@ -506,13 +521,21 @@ impl Integrator {
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
         if kind == Event::Reversal
-            && let Some(m) = self.reversal_estimate(axis, s, &y_end)
+            && let Some((m, slope)) = self.reversal_estimate(axis, s, &y_end)
         {
-            let eps = REVERSAL_BRACKET_S;
-            // Probe the estimate, then the point eps beyond it on the side of the zero.
-            let mut probe = m;
-            for _ in 0..2 {
-                if probe <= lo || probe >= hi {
+            // g = direction v falls through zero: its slope is sgn(v0) v'.
+            let dg = self.y[V + axis].signum() * slope;
+            let eps = if self.model.params.friction_model == FrictionModel::Lugre {
+                LUGRE_REVERSAL_BRACKET_S
+            } else {
+                STATIC_REVERSAL_BRACKET_S
+            };
+            // Aim half the bracket past the zero; accept a probe past it whose
+            // distance to the zero (-g / g', to first order) is below the bracket;
+            // else a Newton step with the interpolant's slope.
+            let mut probe = m + 0.5 * eps;
+            for _ in 0..3 {
+                if dg >= 0.0 || !(probe > lo && probe < hi) {
                     break;
                 }
                 let y_m = self.trial_step(probe);
@@ -521,14 +544,13 @@ impl Integrator {
                     .map_or(0.0, |(_, g)| g);
                 if g_m < 0.0 {
                     (hi, g_hi, y_hi) = (probe, g_m, y_m);
-                    probe -= eps;
+                    if g_m / dg <= eps {
+                        return (hi, y_hi);
+                    }
                 } else {
                     (lo, g_lo) = (probe, g_m);
-                    probe += eps;
                 }
-            }
-            if hi - lo <= eps * (1.0 + 1e-6) {
-                return (hi, y_hi);
+                probe -= g_m / dg - 0.5 * eps;
             }
         }
         let mut side = 0i8;

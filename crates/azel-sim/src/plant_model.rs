@@ -50,30 +50,46 @@ fn small_sin_cos(d: f64) -> (f64, f64) {
 }
 
 /// `sin` of an increment `d` with `|d| <= 0.1` from its series to `d^13`
-/// (the next term, `d^15/15!`, is below 1e-27).
+/// (the next term, `d^15/15!`, is below 1e-27); Horner in `d^2` with the
+/// reciprocal factorials as constants (multiplications only).
 #[inline]
 fn small_sin_wide(d: f64) -> f64 {
+    const C: [f64; 7] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+    ];
     let d2 = d * d;
-    d * (1.0
-        - d2 / 6.0
-            * (1.0
-                - d2 / 20.0
-                    * (1.0
-                        - d2 / 42.0 * (1.0 - d2 / 72.0 * (1.0 - d2 / 110.0 * (1.0 - d2 / 156.0))))))
+    let mut p = C[6];
+    for c in C[..6].iter().rev() {
+        p = p * d2 + c;
+    }
+    d * p
 }
 
 /// `cos` of an increment `d` with `|d| <= 0.1` from its series to `d^14`.
 #[inline]
 fn small_cos_wide(d: f64) -> f64 {
+    const C: [f64; 8] = [
+        1.0,
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+    ];
     let d2 = d * d;
-    1.0 - d2 / 2.0
-        * (1.0
-            - d2 / 12.0
-                * (1.0
-                    - d2 / 30.0
-                        * (1.0
-                            - d2 / 56.0
-                                * (1.0 - d2 / 90.0 * (1.0 - d2 / 132.0 * (1.0 - d2 / 182.0))))))
+    let mut p = C[7];
+    for c in C[..7].iter().rev() {
+        p = p * d2 + c;
+    }
+    p
 }
 
 impl AngleTrig {
