@@ -138,7 +138,12 @@ fn zero_jitter_is_the_unjittered_loop_bit_for_bit() {
 /// 0.6 V and 0.3 V that reverse both axes, LuGre friction, the paper's base
 /// motion, held per sample and applied at the jittered `t_k + d`, through a
 /// 400 Hz current loop.
-fn open_loop(steps: u32, jitter_s: f64, current_loop_hz: Option<f64>) -> (Vec<f64>, Vec<f64>) {
+fn open_loop(
+    steps: u32,
+    jitter_s: f64,
+    delay_s: f64,
+    current_loop_hz: Option<f64>,
+) -> (Vec<f64>, Vec<f64>) {
     let mut s = scenario(3.0);
     s.control = None;
     s.open_loop = Some(azel_sim::setup::OpenLoop {
@@ -156,7 +161,7 @@ fn open_loop(steps: u32, jitter_s: f64, current_loop_hz: Option<f64>) -> (Vec<f6
         },
     });
     s.simulation.sampling_jitter_s = jitter_s;
-    s.simulation.computation_delay_s = 3e-4;
+    s.simulation.computation_delay_s = delay_s;
     s.simulation.step_s = 1e-3 / f64::from(steps);
     for axis in [&mut s.plant.azimuth, &mut s.plant.elevation] {
         axis.actuator.current_loop_bandwidth_hz = current_loop_hz;
@@ -168,16 +173,34 @@ fn open_loop(steps: u32, jitter_s: f64, current_loop_hz: Option<f64>) -> (Vec<f6
     )
 }
 
+/// With `d = 0.3 T` every command takes effect before the next reading; with
+/// `d = 0.95 T` and a jitter bound of `0.12 T` a command often takes effect after
+/// the next reading (`t_k + d > t_{k+1}`), so the engine carries it over: both
+/// converge at order 4.
 #[test]
 fn converges_as_the_step_halves_with_jitter_and_current_loop() {
+    for delay_s in [3e-4, 9.5e-4] {
+        study(delay_s);
+    }
+}
+
+fn study(delay_s: f64) {
     let runs: Vec<_> = [2, 4, 8, 16, 32]
-        .map(|n| open_loop(n, 4e-5, Some(400.0)))
+        .map(|n| open_loop(n, 4e-5, delay_s, Some(400.0)))
         .into_iter()
         .collect();
     // The instants do not depend on the step.
     for r in &runs[1..] {
         assert_eq!(r.1, runs[0].1);
     }
+    // How often a command takes effect after the next reading.
+    let late = runs[0]
+        .1
+        .windows(2)
+        .filter(|w| w[0] + delay_s > w[1])
+        .count();
+    eprintln!("d = {delay_s} s: {late} commands take effect after the next reading");
+    assert_eq!(late > 0, delay_s > 5e-4, "{late}");
     let diff = |a: &[f64], b: &[f64]| {
         a.iter()
             .zip(b)
@@ -186,7 +209,9 @@ fn converges_as_the_step_halves_with_jitter_and_current_loop() {
     };
     let d: Vec<f64> = runs.windows(2).map(|w| diff(&w[0].0, &w[1].0)).collect();
     let orders: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    eprintln!("max |q_h - q_h/2| (rad) for h = 1/2 .. 1/16 ms: {d:?}, orders {orders:?}");
+    eprintln!(
+        "d = {delay_s} s: max |q_h - q_h/2| (rad) for h = 1/2 .. 1/16 ms: {d:?}, orders {orders:?}"
+    );
     // ETDRK4's order 4 once the step resolves the dynamics (the first halving
     // is still pre-asymptotic).
     for p in &orders[1..] {
