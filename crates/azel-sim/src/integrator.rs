@@ -61,10 +61,6 @@ const EVENT_TIME_TOL_S: f64 = 1e-12;
 /// error of order `jump x |a| delta^2`, far below the step's own
 /// (`tests/convergence.rs` keeps the fourth order down to 1e-12 rad).
 const LUGRE_REVERSAL_BRACKET_S: f64 = 1e-9;
-/// The same for the static law, whose arrival at rest sets the velocity to zero
-/// and decides sticking there: located ten times tighter than the step's error
-/// needs (`tests/convergence.rs`).
-const STATIC_REVERSAL_BRACKET_S: f64 = 1e-10;
 /// A bristle deflection beyond this is taken as divergence, rad.
 const MAX_BRISTLE_RAD: f64 = 1.0;
 
@@ -500,13 +496,15 @@ impl Integrator {
     /// Bracketed root search for the event of `axis` over the step length: returns
     /// the step length just past the crossing and the state there.
     ///
-    /// A velocity reversal is first tried at its Hermite estimate
+    /// A LuGre velocity reversal is first tried at its Hermite estimate
     /// ([`Integrator::reversal_estimate`]) and refined by Newton steps with the
     /// interpolant's slope: a trial past the zero by less than
-    /// [`LUGRE_REVERSAL_BRACKET_S`] (static law: [`STATIC_REVERSAL_BRACKET_S`])
+    /// [`LUGRE_REVERSAL_BRACKET_S`]
     /// (its velocity over the slope) is the answer (usually one or two trial steps
     /// instead of about seven); otherwise the search goes on from the bracket so
-    /// narrowed (Illinois regula falsi to [`EVENT_TIME_TOL_S`]).
+    /// narrowed (Illinois regula falsi to [`EVENT_TIME_TOL_S`]). The static law's
+    /// arrival at rest (which sets the velocity to zero and decides sticking
+    /// there) and breakaway keep the regula falsi to [`EVENT_TIME_TOL_S`].
     fn locate(
         &mut self,
         axis: usize,
@@ -521,15 +519,12 @@ impl Integrator {
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
         if kind == Event::Reversal
+            && self.model.params.friction_model == FrictionModel::Lugre
             && let Some((m, slope)) = self.reversal_estimate(axis, s, &y_end)
         {
             // g = direction v falls through zero: its slope is sgn(v0) v'.
             let dg = self.y[V + axis].signum() * slope;
-            let eps = if self.model.params.friction_model == FrictionModel::Lugre {
-                LUGRE_REVERSAL_BRACKET_S
-            } else {
-                STATIC_REVERSAL_BRACKET_S
-            };
+            let eps = LUGRE_REVERSAL_BRACKET_S;
             // Aim half the bracket past the zero; accept a probe past it whose
             // distance to the zero (-g / g', to first order) is below the bracket;
             // else a Newton step with the interpolant's slope.
