@@ -9,6 +9,7 @@
 //!   encoder;
 //! - [`noise`]: reproducible noise, one ChaCha8 stream per named source;
 //! - [`allan`]: the overlapping Allan deviation (IEEE 952), to check noise models;
+//! - [`resonance`]: the optional two-mass model of an axis's first structural mode;
 //! - [`actuator`]: command resolution, current-loop bandwidth, torque ripple and cogging;
 //! - [`timing`]: random sampling jitter;
 //! - [`base_motion`]: the vehicle's motion, eq. (15), and its projection on the axes;
@@ -35,6 +36,7 @@ pub mod dynamics;
 pub mod friction;
 pub mod noise;
 pub mod params;
+pub mod resonance;
 pub mod sensors;
 pub mod timing;
 
@@ -45,6 +47,7 @@ pub use params::{
     AXIS_NAMES, AZ, AxisDrive, AxisFriction, AxisParams, EL, FrictionModel, Inertia, LuGreParams,
     PlatformParams, StribeckSide,
 };
+pub use resonance::{Resonance, SensorSide, TwoMass};
 pub use sensors::SensorParams;
 
 /// A parameter outside its physical range: the field (a dotted path relative to

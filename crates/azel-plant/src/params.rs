@@ -166,7 +166,8 @@ impl AxisDrive {
     }
 }
 
-/// One axis: its drive, its actuator's non-idealities and its friction.
+/// One axis: its drive, its actuator's non-idealities, its friction and its
+/// structural mode.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisParams {
@@ -177,6 +178,10 @@ pub struct AxisParams {
     pub actuator: crate::actuator::ActuatorParams,
     /// Friction coefficients.
     pub friction: AxisFriction,
+    /// The axis's first structural mode (two-mass model, [`crate::resonance`]);
+    /// unset: a rigid axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resonance: Option<crate::resonance::Resonance>,
 }
 
 impl AxisParams {
@@ -259,6 +264,7 @@ impl PlatformParams {
                     amplifier_limit_v: 10.0,
                 },
                 actuator: Default::default(),
+                resonance: None,
                 friction: AxisFriction {
                     positive: side(61.0, 5.0, 6.0),
                     negative: side(39.0, 50.0, 52.0),
@@ -275,6 +281,7 @@ impl PlatformParams {
                     amplifier_limit_v: 10.0,
                 },
                 actuator: Default::default(),
+                resonance: None,
                 friction: AxisFriction {
                     positive: side(30.0, 15.0, 30.0),
                     negative: side(59.0, 31.0, 60.0),
@@ -300,7 +307,8 @@ impl PlatformParams {
         positive("inertia.izz2_kg_m2", i.izz2_kg_m2)?;
         positive("inertia.ixx2_kg_m2", i.ixx2_kg_m2)?;
         positive("inertia.iyy2_kg_m2", i.iyy2_kg_m2)?;
-        for (name, axis) in AXIS_NAMES.iter().zip(self.axes()) {
+        let min_loads = [i.azimuth_min_kg_m2(), i.iyy2_kg_m2];
+        for ((name, axis), min_load) in AXIS_NAMES.iter().zip(self.axes()).zip(min_loads) {
             let d = &axis.drive;
             positive(&format!("{name}.drive.gear_ratio"), d.gear_ratio)?;
             positive(
@@ -333,6 +341,10 @@ impl PlatformParams {
                         ),
                     ));
                 }
+            }
+            if let Some(r) = &axis.resonance {
+                r.validate(min_load)
+                    .map_err(|e| e.prefixed(&format!("{name}.resonance")))?;
             }
             let l = &axis.friction.lugre;
             positive(

@@ -33,7 +33,8 @@ use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
 
 use crate::phi::phi123_with_expm1;
-use crate::plant_model::{AngleTrig, AxisMode, N, PlantModel, V, Z};
+use crate::plant_model::{AngleTrig, AxisMode, N, PlantModel, Q, V, VM, Z};
+use crate::torsion::{Op, TorsionBlock};
 use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
@@ -68,6 +69,8 @@ pub struct Integrator {
     /// The base state at the end of the last trial step, reused when it is accepted.
     base_end: (f64, BaseState),
     stats: Numerics,
+    /// Whether an axis has a two-mass model (its torsion is taken exactly).
+    has_resonance: bool,
 }
 
 impl Integrator {
@@ -84,7 +87,7 @@ impl Integrator {
         let base_now = model.base.at(0.0);
         let omega = model.inertial_rates_rad_s(&y0, &base_now);
         let modes = [0, 1].map(|i| {
-            let v = y0[V + i];
+            let v = y0[model.friction_rate_index(i)];
             match model.params.friction_model {
                 FrictionModel::Static if v == 0.0 => AxisMode::Stuck,
                 _ => AxisMode::Sliding {
@@ -93,6 +96,7 @@ impl Integrator {
             }
         });
         Integrator {
+            has_resonance: model.resonance(0).is_some() || model.resonance(1).is_some(),
             gyro: omega.map(GyroState::settled),
             gyro_step: GyroStep::new(&gyro_params, step_s),
             gyro_params,
@@ -220,9 +224,32 @@ impl Integrator {
         })
     }
 
+    /// The torsional blocks of the two-mass axes over a step of length `s` from
+    /// the current state (load inertia frozen at the step's start).
+    fn torsion_blocks(&self, s: f64) -> [Option<TorsionBlock>; 2] {
+        let m = &self.model;
+        let load = m.params.inertia.azimuth_kg_m2(self.y[Q + 1]);
+        let loads = [load, m.params.inertia.iyy2_kg_m2];
+        [0, 1].map(|i| {
+            let r = m.resonance(i)?;
+            TorsionBlock::new(
+                i,
+                s,
+                [r.motor_inertia_kg_m2, loads[i]],
+                [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
+                self.modes[i] == AxisMode::Stuck,
+            )
+        })
+    }
+
     /// One ETDRK4 step of length `s` from the current state with the modes held.
     fn trial_step(&mut self, s: f64, drive: [f64; 2]) -> [f64; N] {
         self.stats.derivative_evaluations += 4;
+        let blocks = if self.has_resonance {
+            self.torsion_blocks(s)
+        } else {
+            [None, None]
+        };
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
@@ -233,24 +260,30 @@ impl Integrator {
         let trig = AngleTrig::at(y0);
         let f0 = m.derivative_with(y0, modes, drive, &self.base_now, &trig);
         let mut y_mid = *y0;
-        y_mid[V] += 0.5 * s * f0[V];
-        y_mid[V + 1] += 0.5 * s * f0[V + 1];
+        for j in [V, V + 1, VM, VM + 1] {
+            y_mid[j] += 0.5 * s * f0[j];
+        }
         let lam = m.lugre_rates(&y_mid);
-        // Linear coefficient c of each component (non-zero only for the z's).
+        // Linear coefficient c of each component (non-zero only for the z's),
+        // and the shafts' torsional blocks.
         let mut c = [0.0; N];
         c[Z] = -lam[0];
         c[Z + 1] = -lam[1];
         let base_mid = m.base.at(self.t + 0.5 * s);
         let base_end = m.base.at(self.t + s);
         self.base_end = (self.t + s, base_end);
-        // N(y) = f(y) - c y
+        let blocks = blocks.iter().flatten();
+        // N(y) = f(y) - L y
         let nl = |y: &[f64; N], base: &BaseState| {
             let mut f = m.derivative_with(y, modes, drive, base, &trig);
             f[Z] -= c[Z] * y[Z];
             f[Z + 1] -= c[Z + 1] * y[Z + 1];
+            for b in blocks.clone() {
+                b.subtract_linear(y, &mut f);
+            }
             f
         };
-        if lam == [0.0; 2] {
+        if lam == [0.0; 2] && blocks.clone().next().is_none() {
             // Classical RK4 (ETDRK4 with a zero linear part).
             let k1 = f0;
             let ya = add(y0, 0.5 * s, &k1);
@@ -285,27 +318,48 @@ impl Integrator {
                 s * (4.0 * p3 - p2),
             ];
         }
+        // `out = diag(p) u + diag(r) v` plus the blocks' corrections of both terms.
+        let combine =
+            |p: &[f64; N], op_u: Op, u: &[f64; N], r: &[f64; N], op_v: Op, v: &[f64; N]| {
+                let mut out = [0.0; N];
+                for j in 0..N {
+                    out[j] = p[j] * u[j] + r[j] * v[j];
+                }
+                for b in blocks.clone() {
+                    b.apply(op_u, u, &mut out);
+                    b.apply(op_v, v, &mut out);
+                }
+                out
+            };
         let mut nu = f0;
         nu[Z] -= c[Z] * y0[Z];
         nu[Z + 1] -= c[Z + 1] * y0[Z + 1];
-        let mut a = [0.0; N];
-        for j in 0..N {
-            a[j] = e2[j] * y0[j] + q[j] * nu[j];
+        for b in blocks.clone() {
+            b.subtract_linear(y0, &mut nu);
         }
+        let a = combine(&e2, Op::HalfExp, y0, &q, Op::HalfPhi1, &nu);
         let na = nl(&a, &base_mid);
-        let mut b = [0.0; N];
-        for j in 0..N {
-            b[j] = e2[j] * y0[j] + q[j] * na[j];
-        }
+        let b = combine(&e2, Op::HalfExp, y0, &q, Op::HalfPhi1, &na);
         let nb = nl(&b, &base_mid);
-        let mut cc = [0.0; N];
+        let mut nbu = [0.0; N];
         for j in 0..N {
-            cc[j] = e2[j] * a[j] + q[j] * (2.0 * nb[j] - nu[j]);
+            nbu[j] = 2.0 * nb[j] - nu[j];
         }
+        let cc = combine(&e2, Op::HalfExp, &a, &q, Op::HalfPhi1, &nbu);
         let nc = nl(&cc, &base_end);
         let mut y1 = [0.0; N];
         for j in 0..N {
             y1[j] = e[j] * y0[j] + w[j][0] * nu[j] + w[j][1] * (na[j] + nb[j]) + w[j][2] * nc[j];
+        }
+        for blk in blocks {
+            let mut nab = [0.0; N];
+            for j in 0..N {
+                nab[j] = na[j] + nb[j];
+            }
+            blk.apply(Op::Exp, y0, &mut y1);
+            blk.apply(Op::W0, &nu, &mut y1);
+            blk.apply(Op::W1, &nab, &mut y1);
+            blk.apply(Op::W2, &nc, &mut y1);
         }
         y1
     }
@@ -315,9 +369,10 @@ impl Integrator {
     fn event_value(&self, axis: usize, y: &[f64; N], drive: [f64; 2]) -> Option<(Event, f64)> {
         match (self.model.params.friction_model, self.modes[axis]) {
             (FrictionModel::None, _) => None,
-            (_, AxisMode::Sliding { direction }) => {
-                Some((Event::Reversal, direction * y[V + axis]))
-            }
+            (_, AxisMode::Sliding { direction }) => Some((
+                Event::Reversal,
+                direction * y[self.model.friction_rate_index(axis)],
+            )),
             (_, AxisMode::Stuck) => {
                 let f = &self.model.params.axes()[axis].friction;
                 let net = self.model.net_torque_nm(y, drive)[axis];
@@ -428,7 +483,7 @@ impl Integrator {
     /// A static-law axis reaching zero velocity: it sticks while the net torque is
     /// within the breakaway torque of the side it pushes, else slides that way.
     fn arrive_at_rest(&mut self, axis: usize, drive: [f64; 2]) {
-        self.y[V + axis] = 0.0;
+        self.y[self.model.friction_rate_index(axis)] = 0.0;
         let net = self.model.net_torque_nm(&self.y, drive)[axis];
         let f = &self.model.params.axes()[axis].friction;
         self.modes[axis] = match stribeck::breakaway_direction(f, net) {
@@ -488,6 +543,10 @@ impl Integrator {
             "z_theta_rad",
             "phi_az_rad",
             "phi_el_rad",
+            "qm_az_rad",
+            "qm_el_rad",
+            "vm_az_rad_s",
+            "vm_el_rad_s",
         ];
         for (j, v) in self.y.iter().enumerate() {
             if !v.is_finite() {
@@ -495,14 +554,15 @@ impl Integrator {
             }
         }
         for i in 0..2 {
-            let v = self.y[V + i];
-            if v.abs() > self.max_rate_rad_s {
-                return Err(self.diverged(format!(
-                    "{} rate {} = {v:.6e} rad/s exceeds simulation.max_rate_rad_s = {}",
-                    AXIS_NAMES[i],
-                    NAMES[V + i],
-                    self.max_rate_rad_s
-                )));
+            // The load's rate, and a two-mass axis's motor side.
+            for vi in [V + i, self.model.friction_rate_index(i)] {
+                let v = self.y[vi];
+                if v.abs() > self.max_rate_rad_s {
+                    return Err(self.diverged(format!(
+                        "{} rate {} = {v:.6e} rad/s exceeds simulation.max_rate_rad_s = {}",
+                        AXIS_NAMES[i], NAMES[vi], self.max_rate_rad_s
+                    )));
+                }
             }
             let z = self.y[Z + i];
             if z.abs() > MAX_BRISTLE_RAD {

@@ -42,6 +42,7 @@ pub mod run;
 pub mod sensing;
 pub mod setup;
 pub mod summary;
+pub mod torsion;
 pub mod trace;
 
 pub use error::SimError;

@@ -2,16 +2,26 @@
 //! mode, and the right-hand side of eq. (2) with friction (3) or (16).
 //!
 //! State vector `y` (SI): `[psi, theta, psi_dot, theta_dot, z_psi, z_theta,
-//! phi_az, phi_el]`, where `z` are the LuGre bristle deflections (unused by the
-//! other friction laws) and `phi` the inertial angles of the axes (the integrals of
-//! their inertial rates: the pointing error of Fig. 11 under a zero rate setpoint).
+//! phi_az, phi_el, qm_az, qm_el, vm_az, vm_el]`, where `z` are the LuGre bristle
+//! deflections (unused by the other friction laws), `phi` the inertial angles of
+//! the axes (the integrals of their inertial rates: the pointing error of Fig. 11
+//! under a zero rate setpoint), and `qm`, `vm` the motor-side angle and rate of a
+//! two-mass axis (`azel_plant::resonance`; zero and unused on a rigid axis).
+//!
+//! On a two-mass axis `psi`/`theta` and their rates are the *load's* (what eq. (2)
+//! couples, what the gyro and the pointing error see); the drive, its ripple and
+//! cogging, and friction act on the motor side, which the shaft torque
+//! `T_s = k (q_m - q) + c (q_m' - q')` joins to the load. The friction mode and
+//! its events follow the motor-side rate ([`PlantModel::friction_rate_index`]).
+//! A rigid axis computes exactly what it did before the two-mass model existed
+//! (the same operations in the same order: bit-identical, `tests/resonance.rs`).
 
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
-use azel_plant::{BaseMotion, BaseState, FrictionModel, PlatformParams};
+use azel_plant::{BaseMotion, BaseState, FrictionModel, PlatformParams, Resonance, SensorSide};
 
 /// Number of state components.
-pub const N: usize = 8;
+pub const N: usize = 12;
 /// Index of the first angle (`psi`; `theta` follows).
 pub const Q: usize = 0;
 /// Index of the first rate.
@@ -20,6 +30,10 @@ pub const V: usize = 2;
 pub const Z: usize = 4;
 /// Index of the first inertial angle.
 pub const PHI: usize = 6;
+/// Index of the first motor-side angle (two-mass axes).
+pub const QM: usize = 8;
+/// Index of the first motor-side rate (two-mass axes).
+pub const VM: usize = 10;
 
 /// `sin` and `cos` of the two axis angles near reference angles whose values are
 /// known: by angle addition, with the increment's sine and cosine from their
@@ -94,6 +108,66 @@ pub struct PlantModel {
 }
 
 impl PlantModel {
+    /// The state at rest-relative start: angles and rates of the load, the motor
+    /// side of a two-mass axis aligned with its load (the shaft untwisted).
+    pub fn initial_state(&self, angles_rad: [f64; 2], rates_rad_s: [f64; 2]) -> [f64; N] {
+        let mut y = [0.0; N];
+        for i in 0..2 {
+            y[Q + i] = angles_rad[i];
+            y[V + i] = rates_rad_s[i];
+            if self.resonance(i).is_some() {
+                y[QM + i] = angles_rad[i];
+                y[VM + i] = rates_rad_s[i];
+            }
+        }
+        y
+    }
+
+    /// The two-mass model of axis `i` (0: azimuth, 1: elevation), if it has one.
+    #[inline]
+    pub fn resonance(&self, i: usize) -> Option<&Resonance> {
+        self.params.axes()[i].resonance.as_ref()
+    }
+
+    /// The index in `y` of the rate friction acts on: the motor side of a
+    /// two-mass axis, else the axis rate.
+    #[inline]
+    pub fn friction_rate_index(&self, i: usize) -> usize {
+        if self.resonance(i).is_some() {
+            VM + i
+        } else {
+            V + i
+        }
+    }
+
+    /// The angles the encoders read, rad: the load's, or the motor side's of a
+    /// two-mass axis whose encoder is on the motor.
+    #[inline]
+    pub fn encoder_angles_rad(&self, y: &[f64; N]) -> [f64; 2] {
+        [0, 1].map(|i| match self.resonance(i) {
+            Some(r) if r.encoder == SensorSide::Motor => y[QM + i],
+            _ => y[Q + i],
+        })
+    }
+
+    /// The rates the tachometers read, rad/s (as [`PlantModel::encoder_angles_rad`]).
+    #[inline]
+    pub fn tachometer_rates_rad_s(&self, y: &[f64; N]) -> [f64; 2] {
+        [0, 1].map(|i| match self.resonance(i) {
+            Some(r) if r.tachometer == SensorSide::Motor => y[VM + i],
+            _ => y[V + i],
+        })
+    }
+
+    /// The shaft torque `k (q_m - q) + c (q_m' - q')` of a two-mass axis, N m.
+    #[inline]
+    pub fn shaft_coupling_nm(&self, y: &[f64; N], i: usize) -> Option<f64> {
+        self.resonance(i).map(|r| {
+            r.stiffness_nm_per_rad * (y[QM + i] - y[Q + i])
+                + r.damping_nm_s_per_rad * (y[VM + i] - y[V + i])
+        })
+    }
+
     /// The torque at each axis for amplifier commands (saturated), N m.
     #[inline]
     pub fn drive_torque_nm(&self, command_v: [f64; 2]) -> [f64; 2] {
@@ -103,24 +177,51 @@ impl PlantModel {
         ]
     }
 
-    /// The drive torque at the shaft angles of `y`, N m: the commanded torque
-    /// `T` plus the actuator's ripple `T r sin(n_r q)` and cogging
-    /// `A sin(n_c q)` (`azel_plant::actuator`; zero when both are off).
+    /// The drive torque at the motor-side angles of `y` (the axis angles of a
+    /// rigid axis), N m: the commanded torque `T` plus the actuator's ripple
+    /// `T r sin(n_r q)` and cogging `A sin(n_c q)` (`azel_plant::actuator`; zero
+    /// when both are off).
     #[inline]
     pub fn shaft_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [f64; 2] {
         let a = [
             &self.params.azimuth.actuator,
             &self.params.elevation.actuator,
         ];
-        [0, 1].map(|i| drive_nm[i] + a[i].ripple_torque_nm(y[Q + i], drive_nm[i]))
+        [0, 1].map(|i| {
+            let q = if self.resonance(i).is_some() {
+                y[QM + i]
+            } else {
+                y[Q + i]
+            };
+            drive_nm[i] + a[i].ripple_torque_nm(q, drive_nm[i])
+        })
     }
 
-    /// Net torque (drive with ripple and cogging, minus Coriolis/centrifugal) on
-    /// each axis at state `y`, N m.
+    /// The torque on the load of each axis: the drive (with ripple and cogging)
+    /// of a rigid axis, the shaft torque of a two-mass axis, N m; and the drive.
+    #[inline]
+    fn load_and_drive_torques_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [[f64; 2]; 2] {
+        let drive = self.shaft_torque_nm(y, drive_nm);
+        let load = [0, 1].map(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]));
+        [load, drive]
+    }
+
+    /// Net torque on the friction-bearing side of each axis at state `y`, N m:
+    /// drive with ripple and cogging minus Coriolis/centrifugal on a rigid axis;
+    /// drive with ripple and cogging minus the shaft torque on the motor side of
+    /// a two-mass axis.
     #[inline]
     pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [f64; 2] {
-        RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]])
-            .net_torque_nm(self.shaft_torque_nm(y, drive_nm))
+        let [load, drive] = self.load_and_drive_torques_nm(y, drive_nm);
+        let net =
+            RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]).net_torque_nm(load);
+        [0, 1].map(|i| {
+            if self.resonance(i).is_some() {
+                drive[i] - load[i]
+            } else {
+                net[i]
+            }
+        })
     }
 
     /// The LuGre relaxation rate `lambda` of each axis at `y` (0 for other laws), 1/s.
@@ -130,7 +231,9 @@ impl PlantModel {
             return [0.0; 2];
         }
         let axes = self.params.axes();
-        [0, 1].map(|i| lugre::terms(&axes[i].friction, y[V + i], y[Z + i]).rate_per_s)
+        [0, 1].map(|i| {
+            lugre::terms(&axes[i].friction, y[self.friction_rate_index(i)], y[Z + i]).rate_per_s
+        })
     }
 
     /// Friction torque on each axis at `y`, N m (for a stuck axis: the net torque it holds).
@@ -144,7 +247,7 @@ impl PlantModel {
         let axes = self.params.axes();
         [0, 1].map(|i| {
             let f = &axes[i].friction;
-            let v = y[V + i];
+            let v = y[self.friction_rate_index(i)];
             match (self.params.friction_model, modes[i]) {
                 (FrictionModel::None, _) => 0.0,
                 (FrictionModel::Static, AxisMode::Stuck) => net[i],
@@ -185,27 +288,38 @@ impl PlantModel {
             trig.sin_cos(1, y[Q + 1]),
             [y[V], y[V + 1]],
         );
-        let net = rb.net_torque_nm(self.shaft_torque_nm(y, drive_nm));
+        let [load, drive] = self.load_and_drive_torques_nm(y, drive_nm);
+        let net = rb.net_torque_nm(load);
         let axes = self.params.axes();
         let mut dy = [0.0; N];
         for i in 0..2 {
             let f = &axes[i].friction;
-            let v = y[V + i];
+            // The friction-bearing side: the axis, or a two-mass axis's motor.
+            let (qi, vi, net_f, j_f) = match axes[i].resonance {
+                None => (Q + i, V + i, net[i], rb.inertia_kg_m2[i]),
+                Some(r) => (QM + i, VM + i, drive[i] - load[i], r.motor_inertia_kg_m2),
+            };
+            let v = y[vi];
             let (acc, z_dot) = match (self.params.friction_model, modes[i]) {
-                (FrictionModel::None, _) => (net[i] / rb.inertia_kg_m2[i], 0.0),
+                (FrictionModel::None, _) => (net_f / j_f, 0.0),
                 (FrictionModel::Static, AxisMode::Stuck) => (0.0, 0.0),
                 (FrictionModel::Static, AxisMode::Sliding { direction }) => {
                     let tf = stribeck::sliding_torque_nm(f, direction, v);
-                    ((net[i] - tf) / rb.inertia_kg_m2[i], 0.0)
+                    ((net_f - tf) / j_f, 0.0)
                 }
                 (FrictionModel::Lugre, _) => {
                     let lt = lugre::terms(f, v, y[Z + i]);
-                    ((net[i] - lt.torque_nm) / rb.inertia_kg_m2[i], lt.z_dot)
+                    ((net_f - lt.torque_nm) / j_f, lt.z_dot)
                 }
             };
-            dy[Q + i] = v;
-            dy[V + i] = acc;
+            dy[qi] = v;
+            dy[vi] = acc;
             dy[Z + i] = z_dot;
+            if vi != V + i {
+                // The load of a two-mass axis: eq. (2) driven by the shaft.
+                dy[Q + i] = y[V + i];
+                dy[V + i] = net[i] / rb.inertia_kg_m2[i];
+            }
         }
         let w = base.projected_rates_sin_cos(trig.sin_cos(0, y[Q]));
         dy[PHI] = y[V] + w[0];

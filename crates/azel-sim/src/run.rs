@@ -33,7 +33,7 @@ use crate::closed_loop::ClosedLoop;
 pub use crate::command::{CommandSource, Measurements};
 use crate::integrator::Integrator;
 use crate::metrics;
-use crate::plant_model::{AxisMode, N, PHI, PlantModel, Q, V, Z};
+use crate::plant_model::{AxisMode, PHI, PlantModel, Q, V, Z};
 use crate::sensing::Sensing;
 use crate::setup::{Commands, ControlMode, RunSpec};
 use crate::{SimError, Summary, Trace};
@@ -75,15 +75,14 @@ pub const TRACE_COLUMNS: [&str; 21] = [
 /// Builds the integrator for a run's plant at `t = 0`.
 pub fn integrator_for(spec: &RunSpec) -> Integrator {
     let i = &spec.initial;
-    let mut y0 = [0.0; N];
-    y0[Q] = i.psi_rad;
-    y0[Q + 1] = i.theta_rad;
-    y0[V] = i.psi_dot_rad_s;
-    y0[V + 1] = i.theta_dot_rad_s;
     let model = PlantModel {
         params: spec.plant,
         base: spec.base_motion.clone(),
     };
+    let y0 = model.initial_state(
+        [i.psi_rad, i.theta_rad],
+        [i.psi_dot_rad_s, i.theta_dot_rad_s],
+    );
     Integrator::new(
         model,
         y0,

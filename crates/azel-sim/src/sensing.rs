@@ -29,7 +29,6 @@ use azel_plant::sensors::{GyroErrorModel, TachometerModel};
 use crate::SimError;
 use crate::command::Measurements;
 use crate::integrator::Integrator;
-use crate::plant_model::{Q, V};
 use crate::setup::RunSpec;
 
 /// The run's sensors with their random state (gyro errors, tachometer noise) and
@@ -98,9 +97,12 @@ impl Sensing {
     pub fn measure(&mut self, spec: &RunSpec, it: &Integrator) -> Measurements {
         let y = it.state();
         let e = &spec.sensors.encoder;
-        let angles = [y[Q], y[Q + 1]];
+        // The encoder and tachometer of a two-mass axis read the side it names.
+        let angles = it.model().encoder_angles_rad(y);
         let encoder_rad = [e.measure(angles[0]), e.measure(angles[1])];
-        let tach = self.tachometer.sample([y[V], y[V + 1]], angles);
+        let tach = self
+            .tachometer
+            .sample(it.model().tachometer_rates_rad_s(y), angles);
         let tach_rad_s = match &mut self.encoder_rate {
             None => tach,
             Some(est) => [est[0].update(encoder_rad[0]), est[1].update(encoder_rad[1])],

@@ -1,0 +1,311 @@
+//! The exact update of a shaft's torsional mode inside the exponential integrator.
+//!
+//! A two-mass axis (`azel_plant::resonance`) has, besides its rigid-body motion, a
+//! torsional oscillator in the relative coordinates `delta = q_m - q`,
+//! `delta' = q_m' - q'`:
+//!
+//! ```text
+//! delta'' = -w^2 delta - 2 zeta w delta' + (the rest: drive, friction, coupling)
+//! w^2 = k (1/J_m + 1/J_l),   2 zeta w = c (1/J_m + 1/J_l)        motor free
+//! w^2 = k / J_l,             2 zeta w = c / J_l                  motor stuck
+//! ```
+//!
+//! A stiff shaft makes `w h` large (a 2 kHz mode is `w h = 6` at a 0.5 ms step,
+//! beyond classical RK4's stability limit of 2.8). ETDRK4 takes this 2x2 linear
+//! part `L` exactly, with its coefficients frozen at the start of each step (as it
+//! takes LuGre's relaxation), and the rest explicitly: it is stable for any
+//! stiffness and exact for the free linear shaft.
+//!
+//! In the coordinates `x = (J_m q_m + J_l q)/(J_m + J_l)` (the centre of inertia,
+//! with a zero linear part) and `delta`, the linear part is block-diagonal; so an
+//! operator `F(h L)` of the method acts on a state `u` as the scalar `F(0) = c_0`
+//! on every component plus a correction of the relative pair:
+//!
+//! ```text
+//! d = (F(hL) - c_0 I) [u_qm - u_q, u_vm - u_v]
+//! u_qm += w_m d_0,  u_q -= w_l d_0,  u_vm += w_m d_1,  u_v -= w_l d_1
+//! w_m = J_l/(J_m + J_l), w_l = J_m/(J_m + J_l)          (stuck motor: w_m = 0, w_l = 1)
+//! ```
+//!
+//! The matrix functions of the 2x2 `M = h L` come from its eigenvalues
+//! `mu = a ± i b` (`b > 0` for `zeta < 1`): `f(M) = a_0 I + a_1 M` with
+//! `a_1 = Im f(mu) / b`, `a_0 = Re f(mu) - a a_1` (Sylvester's formula for a
+//! complex pair). The `phi` functions of a complex argument are summed from their
+//! series for `|z| < 0.5` and from their closed forms beyond, as [`crate::phi`]
+//! does for a real one.
+
+use crate::plant_model::{N, Q, QM, V, VM};
+
+/// A complex number (the few operations the `phi` functions need).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct C {
+    re: f64,
+    im: f64,
+}
+
+impl C {
+    fn new(re: f64, im: f64) -> Self {
+        C { re, im }
+    }
+    fn add(self, o: C) -> C {
+        C::new(self.re + o.re, self.im + o.im)
+    }
+    fn sub(self, o: C) -> C {
+        C::new(self.re - o.re, self.im - o.im)
+    }
+    fn mul(self, o: C) -> C {
+        C::new(
+            self.re * o.re - self.im * o.im,
+            self.re * o.im + self.im * o.re,
+        )
+    }
+    fn div(self, o: C) -> C {
+        let d = o.re * o.re + o.im * o.im;
+        C::new(
+            (self.re * o.re + self.im * o.im) / d,
+            (self.im * o.re - self.re * o.im) / d,
+        )
+    }
+    fn real(x: f64) -> C {
+        C::new(x, 0.0)
+    }
+    fn norm(self) -> f64 {
+        self.re.hypot(self.im)
+    }
+}
+
+/// `1/(j+3)!` for `j = 0..18`.
+const INV_FACT_FROM_3: [f64; 18] = {
+    let mut t = [0.0; 18];
+    let mut f = 1.0 / 6.0;
+    let mut j = 0;
+    while j < 18 {
+        t[j] = f;
+        f /= (j + 4) as f64;
+        j += 1;
+    }
+    t
+};
+
+/// `[e^z, phi_1(z), phi_2(z), phi_3(z)]`.
+fn exp_phi123(z: C) -> [C; 4] {
+    if z.norm() < 0.5 {
+        let mut p3 = C::real(0.0);
+        for &c in INV_FACT_FROM_3.iter().rev() {
+            p3 = p3.mul(z).add(C::real(c));
+        }
+        let p2 = C::real(0.5).add(z.mul(p3));
+        let p1 = C::real(1.0).add(z.mul(p2));
+        let e = C::real(1.0).add(z.mul(p1));
+        [e, p1, p2, p3]
+    } else {
+        // e^z - 1 without cancellation: (e^a - 1) cos b - 2 sin^2(b/2) + i e^a sin b.
+        let (sb, cb) = z.im.sin_cos();
+        let sh = (0.5 * z.im).sin();
+        let em1 = C::new(z.re.exp_m1() * cb - 2.0 * sh * sh, z.re.exp() * sb);
+        let p1 = em1.div(z);
+        let p2 = em1.sub(z).div(z.mul(z));
+        let p3 = em1
+            .sub(z)
+            .sub(z.mul(z).mul(C::real(0.5)))
+            .div(z.mul(z).mul(z));
+        [C::real(1.0).add(em1), p1, p2, p3]
+    }
+}
+
+/// A 2x2 matrix, row-major.
+type M2 = [[f64; 2]; 2];
+
+/// `a0 I + a1 M - c0 I` for the matrix `M` with eigenvalue `mu = a + i b`, `b > 0`.
+fn correction(m: &M2, mu: C, f: C, c0: f64) -> M2 {
+    let a1 = f.im / mu.im;
+    let a0 = f.re - mu.re * a1;
+    [
+        [a0 + a1 * m[0][0] - c0, a1 * m[0][1]],
+        [a1 * m[1][0], a0 + a1 * m[1][1] - c0],
+    ]
+}
+
+/// The torsional linear part of one axis over one step, and the corrections of
+/// the six ETDRK4 operators (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorsionBlock {
+    axis: usize,
+    /// Share of the relative motion on the motor side.
+    w_m: f64,
+    /// Share on the load side.
+    w_l: f64,
+    /// `w^2`, 1/s^2.
+    omega2: f64,
+    /// `2 zeta w`, 1/s.
+    two_zeta_omega: f64,
+    /// `e^{hL/2}`, `(h/2) phi_1(hL/2)`, `e^{hL}` and the three weights, each minus
+    /// its value at `L = 0`.
+    ops: [M2; 6],
+}
+
+/// Which operator of the step ([`TorsionBlock::apply`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Op {
+    /// `e^{hL/2}`.
+    HalfExp = 0,
+    /// `(h/2) phi_1(hL/2)`.
+    HalfPhi1 = 1,
+    /// `e^{hL}`.
+    Exp = 2,
+    /// `h (phi_1 - 3 phi_2 + 4 phi_3)(hL)`.
+    W0 = 3,
+    /// `2 h (phi_2 - 2 phi_3)(hL)`.
+    W1 = 4,
+    /// `h (4 phi_3 - phi_2)(hL)`.
+    W2 = 5,
+}
+
+impl TorsionBlock {
+    /// The block of `axis` over a step of length `h`: motor-side inertia `j_m`,
+    /// load inertia `j_l` (frozen over the step), shaft `k`, `c`; `motor_stuck`
+    /// when static friction holds the motor side. `None` when the pair is not
+    /// oscillatory (`zeta >= 1`, refused by validation): the step then treats the
+    /// shaft explicitly.
+    pub fn new(
+        axis: usize,
+        h: f64,
+        [j_m, j_l]: [f64; 2],
+        [k, c]: [f64; 2],
+        motor_stuck: bool,
+    ) -> Option<Self> {
+        let (w_m, w_l, inv_j) = if motor_stuck {
+            (0.0, 1.0, 1.0 / j_l)
+        } else {
+            let jt = j_m + j_l;
+            (j_l / jt, j_m / jt, 1.0 / j_m + 1.0 / j_l)
+        };
+        let omega2 = k * inv_j;
+        let two_zeta_omega = c * inv_j;
+        let disc = omega2 - 0.25 * two_zeta_omega * two_zeta_omega;
+        if disc <= 0.0 || h <= 0.0 {
+            return None;
+        }
+        let (re, im) = (-0.5 * two_zeta_omega, disc.sqrt());
+        let m = |s: f64| -> M2 { [[0.0, s], [-s * omega2, -s * two_zeta_omega]] };
+        let m_half = m(0.5 * h);
+        let m_full = m(h);
+        let mu_half = C::new(0.5 * h * re, 0.5 * h * im);
+        let mu = C::new(h * re, h * im);
+        let [eh, p1h, _, _] = exp_phi123(mu_half);
+        let [e, p1, p2, p3] = exp_phi123(mu);
+        let w0 = p1.sub(p2.mul(C::real(3.0))).add(p3.mul(C::real(4.0)));
+        let w1 = p2.sub(p3.mul(C::real(2.0)));
+        let w2 = p3.mul(C::real(4.0)).sub(p2);
+        let scale = |z: C, s: f64| C::new(z.re * s, z.im * s);
+        let ops = [
+            correction(&m_half, mu_half, eh, 1.0),
+            correction(&m_half, mu_half, scale(p1h, 0.5 * h), 0.5 * h),
+            correction(&m_full, mu, e, 1.0),
+            correction(&m_full, mu, scale(w0, h), h / 6.0),
+            correction(&m_full, mu, scale(w1, 2.0 * h), h / 3.0),
+            correction(&m_full, mu, scale(w2, h), h / 6.0),
+        ];
+        Some(TorsionBlock {
+            axis,
+            w_m,
+            w_l,
+            omega2,
+            two_zeta_omega,
+            ops,
+        })
+    }
+
+    /// Adds to `out` the correction of operator `op` applied to `u` (`out`
+    /// already holds the scalar part).
+    #[inline]
+    pub fn apply(&self, op: Op, u: &[f64; N], out: &mut [f64; N]) {
+        let i = self.axis;
+        let m = &self.ops[op as usize];
+        let d0 = u[QM + i] - u[Q + i];
+        let d1 = u[VM + i] - u[V + i];
+        let c0 = m[0][0] * d0 + m[0][1] * d1;
+        let c1 = m[1][0] * d0 + m[1][1] * d1;
+        out[QM + i] += self.w_m * c0;
+        out[Q + i] -= self.w_l * c0;
+        out[VM + i] += self.w_m * c1;
+        out[V + i] -= self.w_l * c1;
+    }
+
+    /// Subtracts the linear part `L y` from the derivative `f` (giving the
+    /// method's explicit remainder `N = f - L y`).
+    #[inline]
+    pub fn subtract_linear(&self, y: &[f64; N], f: &mut [f64; N]) {
+        let i = self.axis;
+        let d0 = y[QM + i] - y[Q + i];
+        let d1 = y[VM + i] - y[V + i];
+        let l0 = d1;
+        let l1 = -self.omega2 * d0 - self.two_zeta_omega * d1;
+        f[QM + i] -= self.w_m * l0;
+        f[Q + i] += self.w_l * l0;
+        f[VM + i] -= self.w_m * l1;
+        f[V + i] += self.w_l * l1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `e^M` of the oscillator matrix against its closed form: for
+    /// `M = h [[0, 1], [-w^2, -2 zeta w]]` with `s = -zeta w`, `wd = w sqrt(1 - zeta^2)`,
+    /// `e^M = e^{s h} [[cos + (zeta w/wd) sin, sin/wd], [-w^2 sin/wd, cos - (zeta w/wd) sin]]`
+    /// (`cos`, `sin` of `wd h`).
+    #[test]
+    fn exponential_matches_the_damped_oscillator() {
+        for (w, zeta, h) in [(300.0, 0.05, 5e-4), (3.0e4, 0.02, 5e-4), (10.0, 0.5, 1e-3)] {
+            let b = TorsionBlock::new(0, h, [1.0, 1e300], [w * w, 2.0 * zeta * w], false)
+                .expect("oscillatory");
+            let wd = w * (1.0 - zeta * zeta).sqrt();
+            let (sn, cs) = (wd * h).sin_cos();
+            let ex = (-zeta * w * h).exp();
+            let want = [
+                [ex * (cs + zeta * w / wd * sn), ex * sn / wd],
+                [-ex * w * w * sn / wd, ex * (cs - zeta * w / wd * sn)],
+            ];
+            let got = b.ops[Op::Exp as usize];
+            for r in 0..2 {
+                for c in 0..2 {
+                    let g = got[r][c] + if r == c { 1.0 } else { 0.0 };
+                    let scale = want[r][c].abs().max(if r == 0 && c == 1 { h } else { 1.0 });
+                    assert!(
+                        (g - want[r][c]).abs() <= 1e-12 * scale,
+                        "w {w}: [{r}][{c}] {g} vs {}",
+                        want[r][c]
+                    );
+                }
+            }
+        }
+    }
+
+    /// `phi_1(M) = M^{-1} (e^M - I)` (definition), at a small and a large argument
+    /// (the series and the closed-form branch).
+    #[test]
+    fn phi1_is_the_integral_of_the_exponential() {
+        for (w, h) in [(100.0, 1e-3), (2.0e4, 1e-3)] {
+            let zeta = 0.1;
+            let b = TorsionBlock::new(0, h, [1.0, 1e300], [w * w, 2.0 * zeta * w], false).unwrap();
+            // L (h/2) phi_1(hL/2) = e^{hL/2} - I.
+            let q = b.ops[Op::HalfPhi1 as usize];
+            let q = [[q[0][0] + 0.5 * h, q[0][1]], [q[1][0], q[1][1] + 0.5 * h]];
+            let l = [[0.0, 1.0], [-w * w, -2.0 * zeta * w]];
+            let e = b.ops[Op::HalfExp as usize];
+            for r in 0..2 {
+                for c in 0..2 {
+                    let lq = l[r][0] * q[0][c] + l[r][1] * q[1][c];
+                    let tol = 1e-12 * e[r][c].abs().max(1.0);
+                    assert!(
+                        (lq - e[r][c]).abs() < tol,
+                        "{w} [{r}][{c}] {lq} vs {}",
+                        e[r][c]
+                    );
+                }
+            }
+        }
+    }
+}
