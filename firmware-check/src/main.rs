@@ -10,6 +10,7 @@
 #![no_main]
 
 use azel_control::{
+    FilterChainConfig, FilterKind, PlatformFilters,
     AntiWindup, CascadeGains, InertialLaw, IntegratorForm, KiSchedule, Measurements,
     PlatformConfig, PlatformController, PositionGains, Setpoint,
 };
@@ -55,6 +56,24 @@ fn config() -> Option<PlatformConfig<f32>> {
         limit_v: [10.0, 10.0],
         position: [position; 2],
         inertial: InertialLaw::Cascade([cascade; 2]),
+        // A notch on the elevation command: the filters link without std too.
+        filters: PlatformFilters {
+            gyro: [FilterChainConfig::default(); 2],
+            command: [
+                FilterChainConfig::default(),
+                FilterChainConfig {
+                    stages: [
+                        Some(FilterKind::Notch {
+                            centre_hz: 40.0,
+                            depth_db: 20.0,
+                            width_hz: 20.0,
+                        }),
+                        None,
+                        None,
+                    ],
+                },
+            ],
+        },
     })
 }
 

@@ -81,6 +81,7 @@ fn config<T: Float>(cascade: bool) -> PlatformConfig<T> {
         limit_v: [c(10.0), c(10.0)],
         position: [position; 2],
         inertial,
+        filters: Default::default(),
     }
 }
 

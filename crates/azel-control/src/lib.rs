@@ -14,6 +14,8 @@
 //!   cascade (Fig. 4, eqs. 12-14) with the gain-scheduled outer loop (Figs. 6-7).
 //! * [`friction`]: the single-loop comparison controller with static Stribeck
 //!   friction feed-forward, eq. (3), after Altpeter.
+//! * [`filter`]: biquad notch, second-order low-pass and lead-lag (bilinear with
+//!   prewarping) on the gyro signals or the commands, against structural modes.
 //! * [`rate`]: the encoder-difference rate estimator (backward difference and
 //!   first-order low-pass, with wrap-around) for gimbals without a tachometer.
 //! * [`platform`]: both axes, mode selection from the setpoint kind, bumpless
@@ -76,6 +78,7 @@
 //!     limit_v: [10.0, 10.0],
 //!     position: [position; 2],
 //!     inertial: InertialLaw::Cascade([cascade; 2]),
+//!     filters: Default::default(),
 //! })?;
 //!
 //! let meas = Measurements {
@@ -97,6 +100,7 @@
 
 pub mod cascade;
 pub mod error;
+pub mod filter;
 pub mod friction;
 mod num;
 pub mod pid;
@@ -107,6 +111,9 @@ pub mod schedule;
 
 pub use cascade::{CascadeAxis, CascadeGains, CascadeRegion};
 pub use error::ConfigError;
+pub use filter::{
+    Biquad, BiquadCoeffs, FilterChain, FilterChainConfig, FilterKind, MAX_STAGES, PlatformFilters,
+};
 pub use friction::{FrictionCompAxis, FrictionCompGains, StribeckVolts};
 pub use pid::{AntiWindup, IntegratorForm, PidConfig, PidController};
 pub use platform::{

@@ -35,6 +35,7 @@
 
 use crate::cascade::{CascadeAxis, CascadeGains};
 use crate::error::{ConfigError, positive};
+use crate::filter::{FilterChain, PlatformFilters};
 use crate::friction::{FrictionCompAxis, FrictionCompGains};
 use crate::num::saturate;
 use crate::position::{PositionAxis, PositionGains};
@@ -103,6 +104,10 @@ pub struct PlatformConfig<T> {
     pub position: [PositionGains<T>; 2],
     /// Inertial-mode law and gains.
     pub inertial: InertialLaw<T>,
+    /// Notch, low-pass and lead-lag filters on the gyro signals and on the
+    /// commands ([`crate::filter`]; default: none).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub filters: PlatformFilters<T>,
 }
 
 /// The active mode.
@@ -133,6 +138,8 @@ pub struct PlatformController<T> {
     last_command_v: [T; 2],
     faults: u32,
     last_step_faulted: bool,
+    gyro_filters: [FilterChain<T>; 2],
+    command_filters: [FilterChain<T>; 2],
 }
 
 impl<T: Float> PlatformController<T> {
@@ -159,8 +166,20 @@ impl<T: Float> PlatformController<T> {
                 FrictionCompAxis::new(g[1], ts, lim[1]).map_err(|e| e.at("inertial", 1))?,
             ]),
         };
+        let f = &config.filters;
+        let chain = |c, group, axis| FilterChain::new(c, ts).map_err(|e| e.at(group, axis));
+        let gyro_filters = [
+            chain(&f.gyro[0], "gyro_filter", 0)?,
+            chain(&f.gyro[1], "gyro_filter", 1)?,
+        ];
+        let command_filters = [
+            chain(&f.command[0], "command_filter", 0)?,
+            chain(&f.command[1], "command_filter", 1)?,
+        ];
         let zero = [T::zero(); 2];
         Ok(Self {
+            gyro_filters,
+            command_filters,
             config,
             position,
             inertial,
@@ -246,6 +265,13 @@ impl<T: Float> PlatformController<T> {
         self.last_command_v = zero;
         self.faults = 0;
         self.last_step_faulted = false;
+        for c in self
+            .gyro_filters
+            .iter_mut()
+            .chain(&mut self.command_filters)
+        {
+            c.reset();
+        }
     }
 
     /// One controller sample: sensors `meas`, setpoint `setpoint` (its kind
@@ -268,7 +294,14 @@ impl<T: Float> PlatformController<T> {
         };
         self.faults = self.faults.saturating_add(bad);
         self.last_step_faulted = bad > 0;
-        let m = self.held;
+        let mut m = self.held;
+        // The gyro filters start settled on the first reading (no false transient).
+        for (i, g) in m.gyro_rad_s.iter_mut().enumerate() {
+            if self.mode.is_none() {
+                self.gyro_filters[i].settle(*g);
+            }
+            *g = self.gyro_filters[i].step(*g);
+        }
 
         if let Some(previous) = self.mode
             && previous != mode
@@ -287,7 +320,7 @@ impl<T: Float> PlatformController<T> {
                 },
             };
             let l = self.config.limit_v[i];
-            *ui = saturate(raw, -l, l);
+            *ui = saturate(self.command_filters[i].step(raw), -l, l);
         }
         self.last_command_v = u;
         u

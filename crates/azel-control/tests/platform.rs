@@ -168,6 +168,7 @@ fn f32_and_f64_agree() {
                 anti_windup: azel_control::AntiWindup::ConditionalIntegration,
             }; 2],
         ),
+        filters: Default::default(),
     };
     let mut a = PlatformController::new(c64).unwrap();
     let mut b = PlatformController::new(c32).unwrap();

@@ -85,6 +85,7 @@ fn config<T: Float>(law: u8, aw: u8) -> PlatformConfig<T> {
         limit_v: [c(10.0), c(8.0)],
         position: [position; 2],
         inertial,
+        filters: Default::default(),
     }
 }
 

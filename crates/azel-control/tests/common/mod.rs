@@ -82,6 +82,7 @@ pub fn platform_config(cascade: bool) -> PlatformConfig<f64> {
         } else {
             InertialLaw::FrictionCompensation([friction_gains(); 2])
         },
+        filters: Default::default(),
     }
 }
 

@@ -337,6 +337,7 @@ impl PaperDesign {
                     InertialLaw::FrictionCompensation([a.friction_comp, e.friction_comp])
                 }
             },
+            filters: Default::default(),
         }
     }
 }
