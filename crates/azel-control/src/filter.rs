@@ -307,8 +307,9 @@ impl<T: Float> FilterChain<T> {
     pub fn new(config: &FilterChainConfig<T>, sample_time_s: T) -> Result<Self, ConfigError> {
         let mut stages = [Biquad::new(BiquadCoeffs::identity()); MAX_STAGES];
         let mut len = 0;
-        for kind in config.stages.iter().flatten() {
-            stages[len] = Biquad::new(BiquadCoeffs::design(kind, sample_time_s)?);
+        // Iterators, not indexing: no bounds check to panic on.
+        for (stage, kind) in stages.iter_mut().zip(config.stages.iter().flatten()) {
+            *stage = Biquad::new(BiquadCoeffs::design(kind, sample_time_s)?);
             len += 1;
         }
         Ok(FilterChain { stages, len })
@@ -323,7 +324,7 @@ impl<T: Float> FilterChain<T> {
     #[inline]
     pub fn step(&mut self, x: T) -> T {
         let mut y = x;
-        for s in &mut self.stages[..self.len] {
+        for s in self.stages.iter_mut().take(self.len) {
             y = s.step(y);
         }
         y
@@ -331,14 +332,14 @@ impl<T: Float> FilterChain<T> {
 
     /// Every stage at the steady state of the constant input `x` (unit DC gain).
     pub fn settle(&mut self, x: T) {
-        for s in &mut self.stages[..self.len] {
+        for s in self.stages.iter_mut().take(self.len) {
             s.settle(x);
         }
     }
 
     /// Every stage back to rest.
     pub fn reset(&mut self) {
-        for s in &mut self.stages[..self.len] {
+        for s in self.stages.iter_mut().take(self.len) {
             s.reset();
         }
     }

@@ -296,11 +296,11 @@ impl<T: Float> PlatformController<T> {
         self.last_step_faulted = bad > 0;
         let mut m = self.held;
         // The gyro filters start settled on the first reading (no false transient).
-        for (i, g) in m.gyro_rad_s.iter_mut().enumerate() {
+        for (g, f) in m.gyro_rad_s.iter_mut().zip(&mut self.gyro_filters) {
             if self.mode.is_none() {
-                self.gyro_filters[i].settle(*g);
+                f.settle(*g);
             }
-            *g = self.gyro_filters[i].step(*g);
+            *g = f.step(*g);
         }
 
         if let Some(previous) = self.mode
