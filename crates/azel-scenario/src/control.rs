@@ -16,9 +16,15 @@
 //! initial_rad = 0.0
 //! final_rad = 0.1
 //! time_s = 0.1
+//!
+//! [[control.filters.elevation.command]]   # filters per axis: on the command (rate
+//! kind = "notch"                          #   loop output) or the gyro; up to 3 each
+//! centre_hz = 45.0                        # notch | low-pass | lead-lag
+//! depth_db = 20.0                         #   (azel_control::filter)
+//! width_hz = 30.0
 //! ```
 
-use azel_control::PlatformConfig;
+use azel_control::{FilterChainConfig, FilterKind, PlatformConfig, PlatformFilters};
 use serde::{Deserialize, Serialize};
 
 pub use azel_sim::setup::{ControlMode, PositionSetpoints, RateSetpoints, SpecLimits};
@@ -73,4 +79,57 @@ pub struct ControlConfig {
     /// Spec limits.
     #[serde(default)]
     pub specs: SpecLimits,
+    /// Notch, low-pass and lead-lag filters per axis (with either design choice).
+    #[serde(default, skip_serializing_if = "FilterSettings::is_empty")]
+    pub filters: FilterSettings,
+}
+
+/// `[control.filters]`: the filters of each axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSettings {
+    /// Azimuth.
+    #[serde(default)]
+    pub azimuth: AxisFilterSettings,
+    /// Elevation.
+    #[serde(default)]
+    pub elevation: AxisFilterSettings,
+}
+
+/// The filters of one axis, each list applied in order (at most
+/// [`azel_control::MAX_STAGES`] in each).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AxisFilterSettings {
+    /// On the gyro signal, before the controller reads it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub gyro: Vec<FilterKind<f64>>,
+    /// On the controller's output (in the rate loop), before the amplifier limit.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub command: Vec<FilterKind<f64>>,
+}
+
+impl FilterSettings {
+    /// Whether no axis has a filter.
+    pub fn is_empty(&self) -> bool {
+        [&self.azimuth, &self.elevation]
+            .iter()
+            .all(|a| a.gyro.is_empty() && a.command.is_empty())
+    }
+
+    /// The controller's configuration (lists longer than [`MAX_STAGES`] are
+    /// refused by validation; here the extra stages are dropped).
+    pub fn to_platform(&self) -> PlatformFilters<f64> {
+        let chain = |v: &[FilterKind<f64>]| {
+            let mut c = FilterChainConfig::default();
+            for (slot, k) in c.stages.iter_mut().zip(v) {
+                *slot = Some(*k);
+            }
+            c
+        };
+        PlatformFilters {
+            gyro: [chain(&self.azimuth.gyro), chain(&self.elevation.gyro)],
+            command: [chain(&self.azimuth.command), chain(&self.elevation.command)],
+        }
+    }
 }

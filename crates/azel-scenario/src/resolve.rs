@@ -324,6 +324,7 @@ fn platform_config(
         scenario.plant.azimuth.drive.amplifier_limit_v,
         scenario.plant.elevation.drive.amplifier_limit_v,
     ];
+    cfg.filters = control.filters.to_platform();
     Ok(cfg)
 }
 

@@ -227,6 +227,7 @@ impl Scenario {
                 other => FieldError::new("control.targets", "(the targets)", other.to_string()),
             });
         }
+        self.validate_filters(c)?;
         match (c.design, &c.gains) {
             (DesignChoice::Paper, Some(_)) => Err(FieldError::new(
                 "control.gains",
@@ -242,6 +243,64 @@ impl Scenario {
             (DesignChoice::Explicit, Some(g)) => self.validate_gains(c, g),
             (DesignChoice::Paper, None) => Ok(()),
         }
+    }
+
+    /// `[control.filters]`: at most `MAX_STAGES` per list, each designable at the
+    /// run's sample time (every frequency below Nyquist); none in `[control.gains]`.
+    fn validate_filters(&self, c: &ControlConfig) -> Result<(), FieldError> {
+        use azel_control::{BiquadCoeffs, FilterKind, MAX_STAGES};
+        if let Some(g) = &c.gains
+            && g.filters != azel_control::PlatformFilters::default()
+        {
+            return Err(FieldError::new(
+                "control.gains.filters",
+                "(a table)",
+                "no filters in [control.gains]: give them in [control.filters]",
+            ));
+        }
+        let ts = self.simulation.sample_period_s();
+        let f = &c.filters;
+        for (axis, a) in [("azimuth", &f.azimuth), ("elevation", &f.elevation)] {
+            for (place, list) in [("gyro", &a.gyro), ("command", &a.command)] {
+                let path = format!("control.filters.{axis}.{place}");
+                if list.len() > MAX_STAGES {
+                    return Err(FieldError::new(
+                        path,
+                        list.len(),
+                        format!("at most {MAX_STAGES} filters"),
+                    ));
+                }
+                for (j, k) in list.iter().enumerate() {
+                    if let Err(e) = BiquadCoeffs::design(k, ts) {
+                        let value = match (*k, e.parameter) {
+                            (FilterKind::Notch { centre_hz: v, .. }, "centre_hz")
+                            | (FilterKind::Notch { depth_db: v, .. }, "depth_db")
+                            | (FilterKind::Notch { width_hz: v, .. }, "width_hz")
+                            | (FilterKind::LowPass { cutoff_hz: v, .. }, "cutoff_hz")
+                            | (FilterKind::LowPass { damping: v, .. }, "damping")
+                            | (FilterKind::LeadLag { zero_hz: v, .. }, "zero_hz")
+                            | (FilterKind::LeadLag { pole_hz: v, .. }, "pole_hz") => v.to_string(),
+                            _ => "(as written)".to_string(),
+                        };
+                        let allowed = if e.allowed.contains("Nyquist") {
+                            format!(
+                                "a frequency in (0, {}) Hz (below Nyquist at control_rate_hz = {})",
+                                0.5 / ts,
+                                self.simulation.control_rate_hz
+                            )
+                        } else {
+                            e.allowed.to_string()
+                        };
+                        return Err(FieldError::new(
+                            format!("{path}[{j}].{}", e.parameter),
+                            value,
+                            allowed,
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Explicit gains, checked as the controller's constructor checks them, at the
