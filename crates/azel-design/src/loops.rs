@@ -26,6 +26,7 @@
 //! The open loops broken at the command, for margins, are the frequency
 //! responses of [`SampledPlant`]: the same delayed holds, in `z = e^{j w T}`.
 
+use azel_control::{BiquadCoeffs, FilterChainConfig};
 use azel_plant::sensors::GyroParams;
 use nalgebra::{Complex, DMatrix, DVector, RowDVector};
 
@@ -323,6 +324,290 @@ pub fn gyro_pi(
         timing,
         &law,
     )
+}
+
+/// The rate plant of one axis for the rate and gyro loops, rigid or two-mass
+/// (`azel_plant::resonance`), with the rows the sensors read.
+///
+/// Rigid: states `[v]`, `v' = -a v + b u`. Two-mass: states `[v_m, v_l, delta]`
+/// (motor rate, load rate, twist `q_m - q`):
+///
+/// ```text
+/// J_m v_m' = R K_tau u - F_v v_m - k delta - c (v_m - v_l)
+/// J_l v_l' = k delta + c (v_m - v_l)
+/// delta'   = v_m - v_l
+/// ```
+///
+/// with the viscous friction on the motor side, as the simulator has it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RatePlant {
+    /// State matrix.
+    pub a: DMatrix<f64>,
+    /// Input column (per volt).
+    pub b: DVector<f64>,
+    /// The row the tachometer reads.
+    pub tach: RowDVector<f64>,
+    /// The load's rate (what the gyro measures and the loops output).
+    pub load: RowDVector<f64>,
+}
+
+impl RatePlant {
+    /// The rigid rate plant `v' = -a v + b u`.
+    pub fn rigid(a: f64, b: f64) -> Self {
+        RatePlant {
+            a: DMatrix::from_element(1, 1, -a),
+            b: DVector::from_element(1, b),
+            tach: RowDVector::from_element(1, 1.0),
+            load: RowDVector::from_element(1, 1.0),
+        }
+    }
+
+    /// The two-mass rate plant (type docs): torque per volt `R K_tau`, inertias,
+    /// viscous friction `F_v` on the motor, shaft `k`, `c`; the tachometer on the
+    /// motor or on the load.
+    pub fn two_mass(
+        torque_per_volt: f64,
+        [j_m, j_l]: [f64; 2],
+        viscous_nm_s_per_rad: f64,
+        [k, c]: [f64; 2],
+        tach_on_motor: bool,
+    ) -> Self {
+        let fv = viscous_nm_s_per_rad;
+        let a = DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                -(fv + c) / j_m,
+                c / j_m,
+                -k / j_m,
+                c / j_l,
+                -c / j_l,
+                k / j_l,
+                1.0,
+                -1.0,
+                0.0,
+            ],
+        );
+        let b = DVector::from_vec(vec![torque_per_volt / j_m, 0.0, 0.0]);
+        let motor = RowDVector::from_vec(vec![1.0, 0.0, 0.0]);
+        let load = RowDVector::from_vec(vec![0.0, 1.0, 0.0]);
+        RatePlant {
+            a,
+            b,
+            tach: if tach_on_motor { motor } else { load.clone() },
+            load,
+        }
+    }
+
+    /// Number of states.
+    pub fn order(&self) -> usize {
+        self.a.nrows()
+    }
+
+    /// The path from the command to `row` as a continuous state space.
+    pub fn path(&self, row: &RowDVector<f64>) -> StateSpace {
+        StateSpace {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            c: row.clone(),
+            d: 0.0,
+        }
+    }
+
+    /// The plant with the gyro (4) on the load appended: states `[plant..., g, g']`;
+    /// returns the augmented matrices and the gyro output row.
+    pub fn with_gyro(&self, gyro: &GyroParams) -> (DMatrix<f64>, DVector<f64>, RowDVector<f64>) {
+        let n = self.order();
+        let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
+        let mut a = DMatrix::zeros(n + 2, n + 2);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        a[(n, n + 1)] = 1.0;
+        for j in 0..n {
+            a[(n + 1, j)] = wg * wg * self.load[j];
+        }
+        a[(n + 1, n)] = -wg * wg;
+        a[(n + 1, n + 1)] = -2.0 * dg * wg;
+        let mut b = DVector::zeros(n + 2);
+        b.rows_mut(0, n).copy_from(&self.b);
+        let mut g = RowDVector::zeros(n + 2);
+        g[n] = 1.0;
+        (a, b, g)
+    }
+}
+
+/// A linear signal of the closed loop: a row over `[x_p; x_c]` and the
+/// reference's coefficient.
+#[derive(Debug, Clone)]
+struct Sig(RowDVector<f64>, f64);
+
+impl Sig {
+    fn scaled(&self, k: f64) -> Sig {
+        Sig(&self.0 * k, self.1 * k)
+    }
+    fn plus(&self, o: &Sig) -> Sig {
+        Sig(&self.0 + &o.0, self.1 + o.1)
+    }
+}
+
+/// Runs `input` through the chain's biquads (direct form II transposed) whose
+/// states start at column `first` of `[x_p; x_c]`; pushes their update rows
+/// (`x[k+1] - x[k]`) and returns the output.
+fn filter_rows(
+    coeffs: &[BiquadCoeffs<f64>],
+    mut input: Sig,
+    first: usize,
+    size: usize,
+    updates: &mut Vec<Sig>,
+) -> Sig {
+    for (j, c) in coeffs.iter().enumerate() {
+        let (s0, s1) = (first + 2 * j, first + 2 * j + 1);
+        let unit = |col: usize| {
+            let mut r = RowDVector::zeros(size);
+            r[col] = 1.0;
+            Sig(r, 0.0)
+        };
+        let out = input.scaled(c.b[0]).plus(&unit(s0));
+        // s0' = b1 x - a1 y + s1;  s1' = b2 x - a2 y (as increments).
+        let n0 = input
+            .scaled(c.b[1])
+            .plus(&out.scaled(-c.a[0]))
+            .plus(&unit(s1))
+            .plus(&unit(s0).scaled(-1.0));
+        let n1 = input
+            .scaled(c.b[2])
+            .plus(&out.scaled(-c.a[1]))
+            .plus(&unit(s1).scaled(-1.0));
+        updates.push(n0);
+        updates.push(n1);
+        input = out;
+    }
+    input
+}
+
+/// The designed biquads of a filter chain at the loop's sample time.
+///
+/// # Errors
+/// [`DesignError::Infeasible`] naming the filter when it cannot be designed
+/// (a frequency at or above Nyquist).
+pub fn chain_coeffs(
+    chain: &FilterChainConfig<f64>,
+    sample_time_s: f64,
+) -> Result<Vec<BiquadCoeffs<f64>>, DesignError> {
+    chain
+        .stages
+        .iter()
+        .flatten()
+        .map(|k| {
+            BiquadCoeffs::design(k, sample_time_s).map_err(|e| DesignError::Infeasible {
+                name: e.parameter,
+                value: f64::NAN,
+                reason: e.allowed,
+            })
+        })
+        .collect()
+}
+
+/// The response of a chain at `z = e^{j w T}` (1 for an empty chain).
+pub fn chain_freq_response(
+    coeffs: &[BiquadCoeffs<f64>],
+    sample_time_s: f64,
+    w: f64,
+) -> Complex<f64> {
+    coeffs.iter().fold(Complex::new(1.0, 0.0), |acc, c| {
+        let (re, im) = c.response(w * sample_time_s);
+        acc * Complex::new(re, im)
+    })
+}
+
+/// The rate loops of the inertial mode around a [`RatePlant`] with the
+/// controller's filters: the inner PI on the tachometer alone (`outer = None`:
+/// reference = rate reference) or the cascade of Fig. 4 (`outer = Some([K_p,
+/// K_i])`: outer PI on the filtered gyro); the command filter acts on the inner
+/// PI's output, the gyro filter on the gyro signal, as `azel_control` runs them.
+/// Output: the load's rate. Closed-loop states `[plant, gyro, u[k-1]?, x_i, x_o,
+/// command filter, gyro filter]`.
+///
+/// # Errors
+/// As [`StateSpace::c2d_zoh_delayed`] and [`chain_coeffs`].
+pub fn rate_loops_filtered(
+    plant: &RatePlant,
+    gyro: &GyroParams,
+    [inner_kp, inner_ki]: [f64; 2],
+    outer: Option<[f64; 2]>,
+    filters: [&FilterChainConfig<f64>; 2],
+    timing: Timing,
+) -> Result<SampledClosedLoop, DesignError> {
+    let t = timing.sample_time_s;
+    let [command, gyro_chain] = filters;
+    let cmd = chain_coeffs(command, t)?;
+    let gyr = if outer.is_some() {
+        chain_coeffs(gyro_chain, t)?
+    } else {
+        Vec::new()
+    };
+    let (a, b, g_row) = plant.with_gyro(gyro);
+    let n = a.nrows();
+    let np = plant.order();
+    let has_outer = outer.is_some();
+    // Controller states: x_i, [x_o], command filter, gyro filter.
+    let m = 1 + usize::from(has_outer) + 2 * cmd.len() + 2 * gyr.len();
+    let size = n + m;
+    let on_plant = |row: &RowDVector<f64>| {
+        let mut r = RowDVector::zeros(size);
+        r.columns_mut(0, row.len()).copy_from(row);
+        Sig(r, 0.0)
+    };
+    let unit = |col: usize| {
+        let mut r = RowDVector::zeros(size);
+        r[col] = 1.0;
+        Sig(r, 0.0)
+    };
+    let mut tach = RowDVector::zeros(n);
+    tach.columns_mut(0, np).copy_from(&plant.tach);
+    let mut load = RowDVector::zeros(n);
+    load.columns_mut(0, np).copy_from(&plant.load);
+    let x_i = n;
+    let x_o = n + 1;
+    let first_cmd = n + 1 + usize::from(has_outer);
+    let first_gyr = first_cmd + 2 * cmd.len();
+    let mut filter_updates_g = Vec::new();
+    let mut filter_updates_c = Vec::new();
+    let (w, e_o) = match outer {
+        Some([kp, ki]) => {
+            let gf = filter_rows(
+                &gyr,
+                on_plant(&g_row),
+                first_gyr,
+                size,
+                &mut filter_updates_g,
+            );
+            let e_o = Sig(RowDVector::zeros(size), 1.0).plus(&gf.scaled(-1.0));
+            (e_o.scaled(kp).plus(&unit(x_o).scaled(ki)), Some(e_o))
+        }
+        None => (Sig(RowDVector::zeros(size), 1.0), None),
+    };
+    let e_i = w.plus(&on_plant(&tach).scaled(-1.0));
+    let u_raw = e_i.scaled(inner_kp).plus(&unit(x_i).scaled(inner_ki));
+    let u = filter_rows(&cmd, u_raw, first_cmd, size, &mut filter_updates_c);
+    let mut rows = vec![e_i.scaled(t)];
+    if let Some(e_o) = e_o {
+        rows.push(e_o.scaled(t));
+    }
+    rows.extend(filter_updates_c);
+    rows.extend(filter_updates_g);
+    let mut update = DMatrix::zeros(m, size);
+    let mut update_ref = DVector::zeros(m);
+    for (j, r) in rows.iter().enumerate() {
+        update.row_mut(j).copy_from(&r.0);
+        update_ref[j] = r.1;
+    }
+    let law = Law {
+        u_row: u.0,
+        u_ref: u.1,
+        update,
+        update_ref,
+    };
+    close(a, b, load, timing, &law)
 }
 
 /// A plant path sampled with the controller's timing: the delayed hold of a

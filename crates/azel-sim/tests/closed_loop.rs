@@ -92,6 +92,7 @@ fn pd_step(r: f64, rate_hz: f64) -> (Vec<(f64, f64)>, f64, f64) {
         position: Default::default(),
         inertial: Default::default(),
         specs: Default::default(),
+        filters: Default::default(),
     };
     control.position.azimuth = Profile::Constant { value: r };
     let mut s = scenario(plant, 0.5, rate_hz);

@@ -1,0 +1,121 @@
+//! The closed loop with a structural mode and the loop filters, simulated,
+//! against the design's sampled model of the same loop
+//! (`azel_design::loops::rate_loops_filtered`): with friction off and no
+//! saturation the cascade is linear, so the simulated elevation rate after a
+//! step of the rate setpoint, sampled at `t_k`, must follow the recursion of the
+//! design's discrete closed loop (two-mass plant held by the delayed ZOH, the
+//! biquads in direct form II transposed, forward-Euler PIs).
+//!
+//! The two are independent: the simulator integrates the two-mass axis by
+//! ETDRK4 (the torsion exactly, the rest explicitly) and the gyro by its
+//! first-order hold, and runs `azel-control`'s filters and PIs; the design takes
+//! matrix exponentials. The gyro's first-order hold is no longer exact when the
+//! load rings, so the two agree to the integrator's accuracy, which shrinks
+//! with the step (checked: a smaller step, a smaller mismatch; measured
+//! 3.4e-4 of the step at h = T/4 and 9.8e-5 at h = T/8).
+
+use azel_control::{FilterKind, InertialLaw, KiSchedule};
+use azel_design::loops::{RatePlant, rate_loops_filtered};
+use azel_plant::{FrictionModel, Resonance, SensorSide};
+use azel_scenario::{ControlMode, builtin, resolve};
+use azel_sim::run::simulate_with;
+use azel_sim::setup::{Commands, Profile};
+
+const SAMPLES: usize = 300;
+
+fn mismatch(step_s: f64, tach: SensorSide) -> f64 {
+    let mut s = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+    s.plant.friction_model = FrictionModel::None;
+    s.base_motion = azel_plant::BaseMotion::None;
+    let r = Resonance {
+        motor_inertia_kg_m2: 4.0,
+        stiffness_nm_per_rad: 2.0e6,
+        damping_nm_s_per_rad: 20.0,
+        encoder: SensorSide::Motor,
+        tachometer: tach,
+    };
+    s.plant.elevation.resonance = Some(r);
+    s.simulation.step_s = step_s;
+    s.simulation.trace_rate_hz = 1000.0;
+    s.duration_s = SAMPLES as f64 * 1e-3;
+    let c = s.control.as_mut().unwrap();
+    c.mode = ControlMode::Inertial;
+    c.filters.elevation.command.push(FilterKind::Notch {
+        centre_hz: 50.0,
+        depth_db: 20.0,
+        width_hz: 20.0,
+    });
+    c.filters.elevation.gyro.push(FilterKind::LowPass {
+        cutoff_hz: 120.0,
+        damping: 0.7,
+    });
+    let timing = azel_scenario::resolve::timing(&s).unwrap();
+    let mut spec = resolve(&s).unwrap().spec;
+    let Commands::ClosedLoop(cl) = &mut spec.commands else {
+        unreachable!()
+    };
+    let InertialLaw::Cascade(g) = &mut cl.config.inertial else {
+        unreachable!()
+    };
+    let g = &mut g[1];
+    let (okp, oki) = (g.outer_kp_small, g.outer_ki_large_per_s);
+    g.outer_kp_large = okp;
+    g.outer_ki_schedule = KiSchedule::from_points(&[(0.0, oki)]).unwrap();
+    g.rate_limit_rad_s = 1e6;
+    let (ikp, iki) = (g.inner_kp_v_s_per_rad, g.inner_ki_v_per_rad);
+    let step = 1e-3;
+    cl.inertial.azimuth = Profile::Constant { value: 0.0 };
+    cl.inertial.elevation = Profile::Constant { value: step };
+    let filters = cl.config.filters;
+    let mut src = azel_sim::closed_loop::ClosedLoop::new(cl).unwrap();
+    let out = simulate_with(&spec, &mut src).unwrap();
+
+    let sim = out.trace.column("el_rate_rad_s").unwrap();
+    let p = &s.plant.elevation;
+    let plant = RatePlant::two_mass(
+        p.drive.axis_torque_per_volt(),
+        [r.motor_inertia_kg_m2, s.plant.inertia.iyy2_kg_m2],
+        0.0,
+        [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
+        tach == SensorSide::Motor,
+    );
+    let model = rate_loops_filtered(
+        &plant,
+        &s.sensors.gyro,
+        [ikp, iki],
+        Some([okp, oki]),
+        [&filters.command[1], &filters.gyro[1]],
+        timing,
+    )
+    .unwrap();
+    assert!(
+        model.pole_radius() < 1.0,
+        "a stable loop: {}",
+        model.pole_radius()
+    );
+    let want = model.step_response(SAMPLES);
+    assert!(want.iter().any(|y| y.abs() > 0.5), "the response moves");
+    sim.iter()
+        .zip(&want)
+        .map(|(a, b)| (a - step * b).abs() / step)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn cascade_with_mode_and_filters_matches_the_design_model() {
+    // The tachometer on the motor (collocated): with it on the load the same
+    // gains are unstable (non-collocated rate loop), which the design reports.
+    {
+        let tach = SensorSide::Motor;
+        let coarse = mismatch(2.5e-4, tach);
+        let fine = mismatch(1.25e-4, tach);
+        eprintln!(
+            "tach on {tach:?}: max |sim - model| / step = {coarse:.2e} (h = T/4), {fine:.2e} (h = T/8)"
+        );
+        assert!(fine < 2e-4, "tach on {tach:?}: {fine:.3e}");
+        assert!(
+            fine < coarse,
+            "converges to the model: {coarse:.3e} -> {fine:.3e}"
+        );
+    }
+}
