@@ -249,19 +249,56 @@ impl<T: Float> Biquad<T> {
 }
 
 /// Up to [`MAX_STAGES`] filters in series, as a configuration: `None` stages
-/// pass the signal through.
+/// pass the signal through. With the `serde` feature it reads and writes as a
+/// list of the present stages (`[]` for none; formats such as TOML have no
+/// "none" to write).
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(bound(
-        serialize = "T: serde::Serialize + num_traits::Float",
-        deserialize = "T: serde::Deserialize<'de> + num_traits::Float"
-    ))
-)]
 pub struct FilterChainConfig<T> {
     /// The stages, applied in order.
     pub stages: [Option<FilterKind<T>>; MAX_STAGES],
+}
+
+#[cfg(feature = "serde")]
+impl<T: serde::Serialize> serde::Serialize for FilterChainConfig<T> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let n = self.stages.iter().flatten().count();
+        let mut seq = serializer.serialize_seq(Some(n))?;
+        for k in self.stages.iter().flatten() {
+            seq.serialize_element(k)?;
+        }
+        seq.end()
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de, T: serde::Deserialize<'de>> serde::Deserialize<'de> for FilterChainConfig<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Stages<T>(core::marker::PhantomData<T>);
+        impl<'de, T: serde::Deserialize<'de>> serde::de::Visitor<'de> for Stages<T> {
+            type Value = FilterChainConfig<T>;
+            fn expecting(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                write!(f, "a list of at most {MAX_STAGES} filters")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Self::Value, A::Error> {
+                let mut out = FilterChainConfig::default();
+                for slot in out.stages.iter_mut() {
+                    match seq.next_element()? {
+                        Some(k) => *slot = Some(k),
+                        None => return Ok(out),
+                    }
+                }
+                if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
+                    return Err(serde::de::Error::invalid_length(MAX_STAGES + 1, &self));
+                }
+                Ok(out)
+            }
+        }
+        deserializer.deserialize_seq(Stages(core::marker::PhantomData))
+    }
 }
 
 impl<T> Default for FilterChainConfig<T> {

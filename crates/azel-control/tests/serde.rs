@@ -44,3 +44,27 @@ fn invalid_tables_and_unknown_fields_are_refused() {
     v["typo_gain"] = serde_json::json!(1.0);
     assert!(serde_json::from_value::<CascadeGains<f64>>(v).is_err());
 }
+
+/// Filter chains read and write as lists of their present stages.
+#[test]
+fn filter_chains_round_trip_as_lists() {
+    use azel_control::{FilterChainConfig, FilterKind, PlatformFilters};
+    let mut f = PlatformFilters::<f64>::default();
+    f.command[1] = FilterChainConfig {
+        stages: [
+            Some(FilterKind::Notch {
+                centre_hz: 123.3,
+                depth_db: 37.6,
+                width_hz: 49.3,
+            }),
+            None,
+            None,
+        ],
+    };
+    let text = serde_json::to_string(&f).unwrap();
+    assert!(text.contains(r#""command":[[],[{"kind":"notch""#), "{text}");
+    let back: PlatformFilters<f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, f);
+    let four = r#"{"gyro":[[],[]],"command":[[],[{"kind":"low-pass","cutoff_hz":1,"damping":1},{"kind":"low-pass","cutoff_hz":1,"damping":1},{"kind":"low-pass","cutoff_hz":1,"damping":1},{"kind":"low-pass","cutoff_hz":1,"damping":1}]]}"#;
+    assert!(serde_json::from_str::<PlatformFilters<f64>>(four).is_err());
+}

@@ -628,6 +628,16 @@ impl SampledPlant {
         })
     }
 
+    /// The delayed zero-order hold of a continuous state space with `timing`.
+    ///
+    /// # Errors
+    /// As [`StateSpace::c2d_zoh_delayed`].
+    pub fn from_state_space(ss: &StateSpace, timing: Timing) -> Result<Self, DesignError> {
+        Ok(Self {
+            ss: ss.c2d_zoh_delayed(timing)?,
+        })
+    }
+
     /// The response at `z = e^{j w T}` (delay included), `w` in rad/s.
     pub fn freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
         self.ss.freq_response(omega_rad_s)

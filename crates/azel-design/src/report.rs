@@ -31,14 +31,14 @@
 //! The hunting limit cycle (11) per direction with the `(1 + M)` slip-overshoot
 //! correction of `NOTES.md`, for the fine gains as configured.
 
-use azel_control::{InertialLaw, PlatformConfig, PositionGains};
+use azel_control::{FilterChainConfig, FilterKind, InertialLaw, PlatformConfig, PositionGains};
 use azel_plant::sensors::GyroParams;
 use azel_plant::{AxisParams, PlatformParams};
 use nalgebra::Complex;
 use serde::Serialize;
 
 use crate::error::DesignError;
-use crate::loops::{self, SampledPlant};
+use crate::loops::{self, RatePlant, SampledPlant};
 use crate::margins::{self, FreqGrid};
 use crate::paper::{self, GyroLoop, SampledGyroLoop, StictionSide};
 use crate::tf::{Tf, Timing};
@@ -564,6 +564,331 @@ fn cascade_loops(
     Ok(vec![inner, outer, cascade])
 }
 
+/// The gain and phase margins and the stability of a sampled loop, for the notes.
+fn margin_text(
+    l: impl Fn(f64) -> Complex<f64> + Copy,
+    ts: f64,
+    radius: f64,
+) -> Result<String, DesignError> {
+    let f = LoopFigures::of(l, &sampled_grid(ts)?, radius < 1.0);
+    let gm = f.gain_margin.map_or("infinite".to_string(), |g| {
+        format!("{:+.1} dB", 20.0 * g.log10())
+    });
+    let pm = f
+        .phase_margin_deg
+        .map_or("none".to_string(), |p| format!("{p:.1} deg"));
+    let st = if radius < 1.0 { "stable" } else { "UNSTABLE" };
+    Ok(format!(
+        "gain margin {gm}, phase margin {pm}, closed loop {st} (max |z| = {radius:.6})"
+    ))
+}
+
+/// Cascade loops of a two-mass axis or one with filters: the inner PI on the
+/// tachometer and the cascade as built around the rate plant of
+/// [`RatePlant::two_mass`] (or the rigid one), the command and gyro filters
+/// included in the sampled models; the outer loop on the paper's (14) model as
+/// for a rigid axis. The continuous models leave the (discrete) filters out.
+/// For a two-mass axis the notes give the mode and a proposed notch (centre at
+/// the loop's peak near the mode, depth for a 6 dB gain margin there, width
+/// from the mode's damping and a +-20 % frequency uncertainty) with the
+/// cascade's margins with and without it.
+///
+/// # Errors
+/// As [`cascade_loops`]; a filter that cannot be designed at the sample time.
+pub fn cascade_loops_with(
+    axis: &AxisParams,
+    vp: &paper::VelocityPlant,
+    c: &azel_control::CascadeGains<f64>,
+    gyro: &GyroParams,
+    timing: Timing,
+    dynamics: &AxisDynamics<'_>,
+) -> Result<Vec<LoopAnalysis>, DesignError> {
+    let ts = timing.sample_time_s;
+    let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
+    let gyro_tf = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * dg * wg, wg * wg])?;
+    let rk = axis.drive.axis_torque_per_volt();
+    let fv = axis.friction.viscous_min();
+    // Continuous paths to the tachometer and the load, and the state-space plant.
+    let (tach_tf, load_tf, plant) = match &axis.resonance {
+        None => {
+            let rate = Tf::from_desc(&[vp.k], &[vp.tau_s, 1.0])?;
+            (
+                rate.clone(),
+                rate,
+                RatePlant::rigid(1.0 / vp.tau_s, vp.k / vp.tau_s),
+            )
+        }
+        Some(r) => {
+            let (jm, jl) = (r.motor_inertia_kg_m2, dynamics.load_inertia_kg_m2);
+            let (k, cd) = (r.stiffness_nm_per_rad, r.damping_nm_s_per_rad);
+            // (J_m s + F_v)(J_l s^2 + c s + k) + J_l s (c s + k)
+            let den = [
+                jm * jl,
+                jm * cd + fv * jl + jl * cd,
+                jm * k + fv * cd + jl * k,
+                fv * k,
+            ];
+            let motor = Tf::from_desc(&[rk * jl, rk * cd, rk * k], &den)?;
+            let load = Tf::from_desc(&[rk * cd, rk * k], &den)?;
+            let on_motor = r.tachometer == azel_plant::SensorSide::Motor;
+            let plant = RatePlant::two_mass(rk, [jm, jl], fv, [k, cd], on_motor);
+            (if on_motor { motor } else { load.clone() }, load, plant)
+        }
+    };
+    let (ikp, iki) = (c.inner_kp_v_s_per_rad, c.inner_ki_v_per_rad);
+    let inner_c = Tf::pi(ikp, iki).series(&tach_tf);
+    let p_tach = SampledPlant::from_state_space(&plant.path(&plant.tach), timing)?;
+    let (ga, gb, grow) = plant.with_gyro(gyro);
+    let p_gyro = SampledPlant::from_state_space(
+        &crate::tf::StateSpace {
+            a: ga,
+            b: gb,
+            c: grow,
+            d: 0.0,
+        },
+        timing,
+    )?;
+    let cmd = loops::chain_coeffs(dynamics.command, ts)?;
+    let gyr = loops::chain_coeffs(dynamics.gyro, ts)?;
+    let nc = |w: f64| loops::chain_freq_response(&cmd, ts, w);
+    let ng = |w: f64| loops::chain_freq_response(&gyr, ts, w);
+    let cid = |w: f64| loops::pi_freq_response(ikp, iki, ts, w) * nc(w);
+    let inner_d = |w: f64| cid(w) * p_tach.freq_response(w);
+    let filters = [dynamics.command, dynamics.gyro];
+    let mut mode_notes = Vec::new();
+    if let Some(r) = &axis.resonance {
+        let m = r.at_load(dynamics.load_inertia_kg_m2);
+        mode_notes.push(format!(
+            "two-mass axis (J_l = {:.4} kg m^2, J_m = {:.4} kg m^2): anti-resonance {:.2} Hz, resonance {:.2} Hz, damping ratio {:.4}; encoder on the {}, tachometer on the {}",
+            m.load_inertia_kg_m2,
+            m.motor_inertia_kg_m2,
+            m.anti_resonance_rad_s() / std::f64::consts::TAU,
+            m.resonance_rad_s() / std::f64::consts::TAU,
+            m.damping_ratio(),
+            r.encoder.name(),
+            r.tachometer.name()
+        ));
+    }
+    if !(dynamics.command.is_empty() && dynamics.gyro.is_empty()) {
+        mode_notes.push(format!(
+            "filters in the sampled models: {} on the command, {} on the gyro (the continuous model leaves them out)",
+            cmd.len(),
+            gyr.len()
+        ));
+    }
+    let inner_r =
+        loops::rate_loops_filtered(&plant, gyro, [ikp, iki], None, filters, timing)?.pole_radius();
+    let inner = analysis(
+        "inner_rate_pi",
+        "inner PI (12)-(13) on the tachometer around the axis's rate plant (two-mass when it has a mode), command filters included when sampled",
+        &inner_c,
+        inner_d,
+        ts,
+        inner_r,
+        None,
+        None,
+        mode_notes.clone(),
+    )?;
+    // The outer design point on the (14) model from the rigid inner bandwidth.
+    let wb_rigid = {
+        let rate = Tf::from_desc(&[vp.k], &[vp.tau_s, 1.0])?;
+        let rigid_inner = Tf::pi(ikp, iki).series(&rate);
+        LoopFigures::of(|w| rigid_inner.freq_response(w), &continuous_grid(), true).bandwidth_rad_s
+    }
+    .ok_or(DesignError::Infeasible {
+        name: "inner_bandwidth",
+        value: f64::NAN,
+        reason: "the closed inner loop's |T| never falls below -3 dB on the grid",
+    })?;
+    let kp = c.outer_kp_small;
+    let ki = c
+        .outer_ki_schedule
+        .points()
+        .last()
+        .map_or(c.outer_ki_large_per_s, |p| p.ki_per_s);
+    let g = GyroLoop::new(wb_rigid, wb_rigid, wg, dg)?;
+    let outer = eq14_loop(
+        "outer_eq14_model",
+        "outer PI on the paper's (14) model: (K_p + K_i/s) w_b/(s + w_b) x gyro (4), w_b the rigid inner -3 dB bandwidth",
+        &g,
+        kp,
+        ki,
+        timing,
+        vec![],
+    )?;
+    // Cascade as built: continuous C_o C_i P_load G / (1 + C_i P_tach) (no filters).
+    let ci = Tf::pi(ikp, iki);
+    let num = ci.num().clone() * load_tf.num().clone() * gyro_tf.num().clone();
+    let den = (ci.den().clone() * tach_tf.den().clone() + ci.num().clone() * tach_tf.num().clone())
+        * gyro_tf.den().clone();
+    let plant_o = Tf::new(num, den)?;
+    let casc_c = Tf::pi(kp, ki).series(&plant_o);
+    let casc_with = |kp: f64,
+                     ki: f64,
+                     n_c: &dyn Fn(f64) -> Complex<f64>,
+                     n_g: &dyn Fn(f64) -> Complex<f64>,
+                     w: f64| {
+        let co = loops::pi_freq_response(kp, ki, ts, w);
+        let ci = loops::pi_freq_response(ikp, iki, ts, w) * n_c(w);
+        co * n_g(w) * ci * p_gyro.freq_response(w) / (ci * p_tach.freq_response(w) + 1.0)
+    };
+    let casc_d = |w: f64| casc_with(kp, ki, &nc, &ng, w);
+    let casc_r = |ki: f64, f: [&FilterChainConfig<f64>; 2]| {
+        loops::rate_loops_filtered(&plant, gyro, [ikp, iki], Some([kp, ki]), f, timing)
+            .map(|l| l.pole_radius())
+    };
+    let stable_c_at = |ki: f64| {
+        Tf::pi(kp, ki)
+            .series(&plant_o)
+            .closed_loop_poles()
+            .is_ok_and(|p| stable_c(&p))
+    };
+    let stable_d_at = |ki: f64| casc_r(ki, filters).is_ok_and(|r| r < 1.0);
+    let reference = g.ki_max(kp).unwrap_or(ki.max(1.0));
+    let region = RegionCheck::new(
+        "numeric (closed-loop poles)",
+        kp,
+        ki,
+        ki_limit(stable_c_at, reference),
+    );
+    let region_s = RegionCheck::new(
+        "numeric (sampled closed-loop poles)",
+        kp,
+        ki,
+        ki_limit(stable_d_at, reference),
+    );
+    let radius = casc_r(ki, filters)?;
+    let mut notes = mode_notes;
+    if let Some(r) = &axis.resonance {
+        let m = r.at_load(dynamics.load_inertia_kg_m2);
+        let nyq = std::f64::consts::PI / ts;
+        let w_r = m.resonance_rad_s();
+        let inner_r_now = inner_r;
+        notes.push(format!(
+            "as configured: inner loop {}; cascade {}",
+            margin_text(inner_d, ts, inner_r_now)?,
+            margin_text(casc_d, ts, radius)?
+        ));
+        if w_r < 0.95 * nyq {
+            // The larger loop gain at the mode, inner or cascade.
+            let peak = inner_d(w_r).norm().max(casc_d(w_r).norm());
+            let peak_db = 20.0 * peak.log10();
+            let f_r = w_r / std::f64::consts::TAU;
+            let notch_of = |depth_db: f64, width_hz: f64| FilterKind::Notch {
+                centre_hz: f_r,
+                depth_db,
+                width_hz,
+            };
+            // The smallest gain margin of the two loops with a notch on the command
+            // (None: a loop unstable).
+            let grid = sampled_grid(ts)?;
+            let min_gm = |notch: FilterKind<f64>| -> Result<Option<f64>, DesignError> {
+                let mut chain = *filters[0];
+                if let Some(slot) = chain.stages.iter_mut().find(|s| s.is_none()) {
+                    *slot = Some(notch);
+                }
+                let coeffs = loops::chain_coeffs(&chain, ts)?;
+                let n_new = |w: f64| loops::chain_freq_response(&coeffs, ts, w);
+                let f = [&chain, filters[1]];
+                let ri = loops::rate_loops_filtered(&plant, gyro, [ikp, iki], None, f, timing)?
+                    .pole_radius();
+                if ri >= 1.0 || casc_r(ki, f)? >= 1.0 {
+                    return Ok(None);
+                }
+                let gm = |l: &dyn Fn(f64) -> Complex<f64>| {
+                    LoopFigures::of(l, &grid, true)
+                        .gain_margin
+                        .unwrap_or(f64::INFINITY)
+                };
+                let inner_new = |w: f64| {
+                    loops::pi_freq_response(ikp, iki, ts, w) * n_new(w) * p_tach.freq_response(w)
+                };
+                let casc_new = |w: f64| casc_with(kp, ki, &n_new, &ng, w);
+                Ok(Some(gm(&inner_new).min(gm(&casc_new))))
+            };
+            // Widths from the mode's own 2 zeta f_r up to +-20 % of the centre;
+            // depths from the loop gain at the mode + 6 dB up to 40 dB in 4 dB
+            // steps: the first (narrowest, shallowest) pair with a 6 dB gain
+            // margin on both loops, else the one with the largest margin.
+            let start = (peak_db + 6.0).clamp(6.0, 40.0);
+            let mode_width = 2.0 * m.damping_ratio() * f_r;
+            let mut best: Option<(f64, f64, f64)> = None;
+            'search: for frac in [0.1, 0.2, 0.4] {
+                let width = (frac * f_r).max(mode_width);
+                let mut d = start;
+                while d <= 40.0 {
+                    if let Some(g) = min_gm(notch_of(d, width))? {
+                        if best.is_none_or(|b| g > b.2) {
+                            best = Some((d, width, g));
+                        }
+                        if g >= 2.0 {
+                            break 'search;
+                        }
+                    }
+                    d += 4.0;
+                }
+            }
+            let (depth_db, width_hz, _) = best.unwrap_or((40.0, 0.4 * f_r, 0.0));
+            let notch = notch_of(depth_db, width_hz);
+            notes.push(format!(
+                "proposed notch: centre_hz = {f_r:.2} (the resonance), depth_db = {depth_db:.1} (loop gain {peak_db:+.1} dB there), width_hz = {width_hz:.2}: the narrowest width of 0.1, 0.2, 0.4 f_r (at least 2 zeta f_r) and the shallowest depth from {start:.1} to 40 dB giving both loops a 6 dB gain margin (else the largest margin found)"
+            ));
+            for (place, idx) in [("command", 0usize), ("gyro", 1)] {
+                let mut chain = *filters[idx];
+                let Some(slot) = chain.stages.iter_mut().find(|s| s.is_none()) else {
+                    notes.push(format!(
+                        "no free filter stage on the {place} for the proposed notch"
+                    ));
+                    continue;
+                };
+                *slot = Some(notch);
+                let coeffs = loops::chain_coeffs(&chain, ts)?;
+                let n_new = |w: f64| loops::chain_freq_response(&coeffs, ts, w);
+                let mut f = filters;
+                f[idx] = &chain;
+                let r_new = casc_r(ki, f)?;
+                let text = if idx == 0 {
+                    let inner_new = |w: f64| {
+                        loops::pi_freq_response(ikp, iki, ts, w)
+                            * n_new(w)
+                            * p_tach.freq_response(w)
+                    };
+                    let ri = loops::rate_loops_filtered(&plant, gyro, [ikp, iki], None, f, timing)?
+                        .pole_radius();
+                    format!(
+                        "inner loop {}; cascade {}",
+                        margin_text(inner_new, ts, ri)?,
+                        margin_text(|w| casc_with(kp, ki, &n_new, &ng, w), ts, r_new)?
+                    )
+                } else {
+                    format!(
+                        "inner loop unchanged; cascade {}",
+                        margin_text(|w| casc_with(kp, ki, &nc, &n_new, w), ts, r_new)?
+                    )
+                };
+                notes.push(format!("with the proposed notch on the {place}: {text}"));
+            }
+        } else {
+            notes.push(format!(
+                "the resonance {:.1} Hz is above 0.95 x Nyquist: no notch proposed (it aliases; raise the control rate)",
+                w_r / std::f64::consts::TAU
+            ));
+        }
+    }
+    let cascade = analysis(
+        "cascade_as_built",
+        "outer PI around the exact closed inner loop and the gyro on the load, with the axis's mode and filters: C_o N_g C_i N_c P_gyro / (1 + C_i N_c P_tach), broken at the rate reference",
+        &casc_c,
+        casc_d,
+        ts,
+        radius,
+        Some(region),
+        Some(region_s),
+        notes,
+    )?;
+    Ok(vec![inner, outer, cascade])
+}
+
 /// The report of one axis.
 ///
 /// # Errors
@@ -578,6 +903,51 @@ pub fn axis_report(
     inertial: InertialGains<'_>,
     timing: Timing,
 ) -> Result<AxisReport, DesignError> {
+    let none = FilterChainConfig::default();
+    axis_report_with(
+        name,
+        axis,
+        j_max_kg_m2,
+        gyro,
+        position,
+        inertial,
+        timing,
+        AxisDynamics {
+            load_inertia_kg_m2: j_max_kg_m2,
+            command: &none,
+            gyro: &none,
+        },
+    )
+}
+
+/// What the rate loops of an axis see beyond the rigid plant: the load inertia
+/// of a two-mass axis (`axis.resonance`) and the controller's filters.
+#[derive(Debug, Clone, Copy)]
+pub struct AxisDynamics<'a> {
+    /// The load's largest inertia (the two-mass model's `J_l`), kg m^2.
+    pub load_inertia_kg_m2: f64,
+    /// The filters on the axis's command.
+    pub command: &'a FilterChainConfig<f64>,
+    /// The filters on the axis's gyro.
+    pub gyro: &'a FilterChainConfig<f64>,
+}
+
+/// [`axis_report`] with the axis's structural mode and filters in its rate
+/// loops (the inner PI and the cascade as built, sampled: [`cascade_loops_with`]).
+///
+/// # Errors
+/// As [`axis_report`].
+#[allow(clippy::too_many_arguments)] // axis_report's inputs and the dynamics, named
+pub fn axis_report_with(
+    name: &'static str,
+    axis: &AxisParams,
+    j_max_kg_m2: f64,
+    gyro: &GyroParams,
+    position: &PositionGains<f64>,
+    inertial: InertialGains<'_>,
+    timing: Timing,
+    dynamics: AxisDynamics<'_>,
+) -> Result<AxisReport, DesignError> {
     let r = axis.drive.gear_ratio;
     let kt = axis.drive.torque_constant_nm_per_v;
     let fv = axis.friction.viscous_min();
@@ -585,7 +955,16 @@ pub fn axis_report(
     let vp = paper::velocity_plant(r, kt, j_max_kg_m2, fv)?;
     let mut loops: Vec<LoopAnalysis> = position_loops(&pp, position, timing)?.into();
     match inertial {
-        InertialGains::Cascade(c) => loops.extend(cascade_loops(&vp, c, gyro, timing)?),
+        InertialGains::Cascade(c)
+            if axis.resonance.is_none()
+                && dynamics.command.is_empty()
+                && dynamics.gyro.is_empty() =>
+        {
+            loops.extend(cascade_loops(&vp, c, gyro, timing)?);
+        }
+        InertialGains::Cascade(c) => {
+            loops.extend(cascade_loops_with(axis, &vp, c, gyro, timing, &dynamics)?);
+        }
         InertialGains::FrictionCompensation(f) => {
             let g = GyroLoop::new(pp.k, pp.a, gyro.natural_frequency_rad_s(), gyro.damping)?;
             loops.push(eq14_loop(
@@ -704,14 +1083,14 @@ pub fn platform_report(
             right_s: timing.sample_time_s,
         });
     }
-    let j_max = plant.inertia.max_kg_m2();
+    let j_max = plant.rigid_max_inertia_kg_m2();
     let mut axes = Vec::new();
     for (i, name) in crate::design::AXES.iter().enumerate() {
         let inertial = match &config.inertial {
             InertialLaw::Cascade(c) => InertialGains::Cascade(&c[i]),
             InertialLaw::FrictionCompensation(f) => InertialGains::FrictionCompensation(&f[i]),
         };
-        axes.push(axis_report(
+        axes.push(axis_report_with(
             name,
             plant.axes()[i],
             j_max[i],
@@ -719,6 +1098,11 @@ pub fn platform_report(
             &config.position[i],
             inertial,
             timing,
+            AxisDynamics {
+                load_inertia_kg_m2: plant.inertia.max_kg_m2()[i],
+                command: &config.filters.command[i],
+                gyro: &config.filters.gyro[i],
+            },
         )?);
     }
     Ok(PlatformReport {

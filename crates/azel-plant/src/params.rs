@@ -294,6 +294,19 @@ impl PlatformParams {
         }
     }
 
+    /// The largest inertia each axis drives as a rigid body, kg m^2: the load's
+    /// ([`Inertia::max_kg_m2`]) plus a two-mass axis's motor side (below its
+    /// mode the shaft moves both as one).
+    pub fn rigid_max_inertia_kg_m2(&self) -> [f64; 2] {
+        let mut j = self.inertia.max_kg_m2();
+        for (j, a) in j.iter_mut().zip(self.axes()) {
+            if let Some(r) = &a.resonance {
+                *j += r.motor_inertia_kg_m2;
+            }
+        }
+        j
+    }
+
     /// Both axes in index order ([`AZ`], [`EL`]).
     pub fn axes(&self) -> [&AxisParams; 2] {
         [&self.azimuth, &self.elevation]

@@ -63,6 +63,14 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Figs. 10-11 LuGre case with a consumer MEMS gyro (ICM-20602 class): noise, bias drift, 1 % scale"
     ),
     builtin!(
+        "elevation-mode",
+        "Figs. 10-11 run, friction off, with a 123 Hz elevation structural mode (tach on the load), no notch: unstable"
+    ),
+    builtin!(
+        "elevation-mode-notch",
+        "The same structural mode with the notch azel design proposes on the elevation command: stable again"
+    ),
+    builtin!(
         "paper" / "fig8-position-steps",
         "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
     ),

@@ -225,3 +225,33 @@ fn gains_with_the_paper_design_are_refused() {
     let e = load_str(&text, "gains.toml").unwrap_err();
     assert_eq!(e.input().unwrap().field, "control.gains", "{e}");
 }
+
+#[test]
+fn notch_above_nyquist_is_refused() {
+    let e = refused(
+        "[control]\nmode = \"inertial\"\n[[control.filters.elevation.command]]\nkind = \"notch\"\ncentre_hz = 600.0\ndepth_db = 20.0\nwidth_hz = 30.0\n",
+        "control.filters.elevation.command[0].centre_hz",
+        7,
+    );
+    assert_eq!(e.value.as_deref(), Some("600.0"));
+    assert!(e.allowed.contains("Nyquist"), "{e}");
+}
+
+#[test]
+fn misspelt_filter_field_is_refused() {
+    let text = format!(
+        "{HEAD}[control]\n[[control.filters.azimuth.gyro]]\nkind = \"low-pass\"\ncutof_hz = 50.0\ndamping = 0.7\n"
+    );
+    let e = load_str(&text, "user.toml").unwrap_err().to_string();
+    assert!(e.contains("cutof_hz"), "{e}");
+}
+
+#[test]
+fn overdamped_structural_mode_is_refused() {
+    let e = refused(
+        "[plant.elevation.resonance]\nmotor_inertia_kg_m2 = 4.0\nstiffness_nm_per_rad = 2.0e6\ndamping_nm_s_per_rad = 1.0e5\n",
+        "plant.elevation.resonance.damping_nm_s_per_rad",
+        6,
+    );
+    assert!(e.allowed.contains("0.9"), "{e}");
+}

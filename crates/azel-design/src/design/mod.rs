@@ -662,7 +662,8 @@ pub fn paper_design(
     plant.validate().map_err(PaperDesignError::Plant)?;
     gyro.validate().map_err(PaperDesignError::Gyro)?;
     targets.validate()?;
-    let j_max = plant.inertia.max_kg_m2();
+    // A two-mass axis is designed as one rigid body below its mode (J_m + J_l).
+    let j_max = plant.rigid_max_inertia_kg_m2();
     let mut provenance = Vec::new();
     let mut design_axis = |i: usize| -> Result<AxisDesign, PaperDesignError> {
         let mut rec = Recorder {
