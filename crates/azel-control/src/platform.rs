@@ -31,6 +31,16 @@
 //! returned command is always finite and within `±limit_v` of its axis (every
 //! block saturates and maps NaN to a defined value).
 //!
+//! # Filters
+//!
+//! [`PlatformConfig::filters`] ([`crate::filter`]) puts, per axis, a chain of
+//! biquads on the gyro signal (every sample, in every mode, settled on the
+//! first reading so it starts without a transient) and a chain on the
+//! controller's output, before the amplifier limit: in inertial mode that is
+//! in the rate loop, after the inner PI. The PIs' anti-windup acts on their own
+//! outputs; a mode switch re-initialises the new mode from the filtered command
+//! of the previous sample.
+//!
 //! Axis indexing everywhere: `[azimuth, elevation]`.
 
 use crate::cascade::{CascadeAxis, CascadeGains};

@@ -594,7 +594,8 @@ fn margin_text(
 /// cascade's margins with and without it.
 ///
 /// # Errors
-/// As [`cascade_loops`]; a filter that cannot be designed at the sample time.
+/// A [`DesignError`] as for a rigid axis (a loop that cannot be analysed); a
+/// filter that cannot be designed at the sample time.
 pub fn cascade_loops_with(
     axis: &AxisParams,
     vp: &paper::VelocityPlant,

@@ -23,6 +23,18 @@
 //! LuGre axis changes side of `g`. The breakaway torque thus holds an axis exactly,
 //! and events do not cost the method its order.
 //!
+//! **Two-mass axes** (`azel_plant::resonance`): the shaft's torsional oscillator
+//! (the twist `q_m - q` and its rate) is a second linear part, a 2x2 block per
+//! axis frozen at the step's start (load inertia at the start's elevation; the
+//! locked-load block while static friction holds the motor side), taken exactly
+//! by the same ETDRK4 through its matrix `phi` functions ([`crate::torsion`]).
+//! A stiff shaft therefore never forces a small step: a 9.5 kHz mode at the
+//! default 0.5 ms step (`w h = 30`) conserves the undamped shaft's energy to
+//! 1e-10 and a 123 Hz mode's frequency comes out within 1e-4
+//! (`tests/resonance.rs`); the rest (friction, drive, coupling) keeps the
+//! method's order (observed > 3 with LuGre on the motor side, same test). A
+//! rigid axis takes exactly the operations it took before (bit-identical traces).
+//!
 //! **Gyros** are advanced by their exact discretization over each accepted step
 //! (first-order hold of the true inertial rate between the step's ends).
 //!

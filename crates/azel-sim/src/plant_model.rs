@@ -126,7 +126,11 @@ impl PlantModel {
     /// The two-mass model of axis `i` (0: azimuth, 1: elevation), if it has one.
     #[inline]
     pub fn resonance(&self, i: usize) -> Option<&Resonance> {
-        self.params.axes()[i].resonance.as_ref()
+        if i == 0 {
+            self.params.azimuth.resonance.as_ref()
+        } else {
+            self.params.elevation.resonance.as_ref()
+        }
     }
 
     /// The index in `y` of the rate friction acts on: the motor side of a
