@@ -117,7 +117,7 @@ impl FilterSettings {
             .all(|a| a.gyro.is_empty() && a.command.is_empty())
     }
 
-    /// The controller's configuration (lists longer than [`MAX_STAGES`] are
+    /// The controller's configuration (lists longer than [`azel_control::MAX_STAGES`] are
     /// refused by validation; here the extra stages are dropped).
     pub fn to_platform(&self) -> PlatformFilters<f64> {
         let chain = |v: &[FilterKind<f64>]| {
