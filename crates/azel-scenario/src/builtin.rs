@@ -79,6 +79,14 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Small UAV camera gimbal: direct-drive BLDC, consumer MEMS gyro, encoder-difference rate, 500 Hz"
     ),
     builtin!(
+        "elevation-mode",
+        "Figs. 10-11 run, friction off, with a 123 Hz elevation structural mode (tach on the load), no notch: unstable"
+    ),
+    builtin!(
+        "elevation-mode-notch",
+        "The same structural mode with the notch azel design proposes on the elevation command: stable again"
+    ),
+    builtin!(
         "paper" / "fig8-position-steps",
         "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
     ),

@@ -45,6 +45,7 @@ pub mod sensing;
 pub mod setup;
 pub mod summary;
 pub mod sweep;
+pub mod torsion;
 pub mod trace;
 
 pub use error::SimError;
