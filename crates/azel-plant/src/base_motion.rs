@@ -16,8 +16,23 @@
 //! axis is the base's y axis turned by `psi`:
 //! `w_az = psi_dot + r`, `w_el = theta_dot + q cos(psi) - p sin(psi)`.
 //! The base motion enters what the gyros measure, not the rigid-body dynamics.
+//!
+//! Two sources carry data rather than a formula: random vibration from PSD
+//! tables ([`psd`], generated from the run's seed before the loop) and a recorded
+//! log ([`csv`], read by the scenario loader). [`BaseMotion::trajectory`] turns
+//! any motion into the [`BaseTrajectory`] the integrator evaluates.
+
+pub mod csv;
+pub mod psd;
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
+
+pub use self::csv::{BaseLog, CsvError, RateInterpolation, ReadOptions};
+pub use self::psd::{PsdMotion, PsdRecord};
+use crate::noise::NoiseSeed;
 
 use crate::ParamError;
 use crate::check::{
@@ -105,6 +120,86 @@ pub enum BaseMotion {
     },
     /// Eq. (15): the same sinusoid `0.083 sin(0.08 t - pi/2)` on roll, pitch and yaw.
     PaperEq15,
+    /// Random vibration: Gaussian body rates with the given PSD tables ([`psd`]).
+    Psd(PsdMotion),
+    /// Replay of a recorded log ([`csv`]).
+    Csv(CsvMotion),
+}
+
+/// A recorded log to replay: the file, how to read it, and (once the scenario
+/// loader has read it) its data.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CsvMotion {
+    /// The log, relative to the scenario file's folder.
+    pub file: String,
+    /// Standard column name -> the name the file's header uses, for logs that name
+    /// their columns otherwise (e.g. `roll_rate_rad_s = "gyro_x"`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, String>,
+    /// How rate columns are interpolated (`linear`, default, or `cubic`).
+    #[serde(default)]
+    pub rate_interpolation: RateInterpolation,
+    /// How body rates follow from attitude columns in a log without rates.
+    #[serde(default)]
+    pub kinematics: Kinematics,
+    /// The largest interval between rows, s (default: 5 times the median interval).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_gap_s: Option<f64>,
+    /// The parsed log (filled by the loader; empty until then).
+    #[serde(skip)]
+    pub log: Arc<BaseLog>,
+}
+
+impl CsvMotion {
+    /// How to read the log, from the fields above.
+    pub fn read_options(&self) -> ReadOptions {
+        ReadOptions {
+            columns: self.columns.clone(),
+            rate_interpolation: self.rate_interpolation,
+            kinematics: self.kinematics,
+            max_gap_s: self.max_gap_s,
+        }
+    }
+}
+
+/// A base motion ready to evaluate: the analytic profiles as given, PSD motion
+/// generated, a log parsed. Cloning shares the data.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BaseTrajectory {
+    /// A closed-form profile (none, constant rate, sinusoids, eq. 15).
+    Analytic(BaseMotion),
+    /// Generated random vibration.
+    Psd(Arc<PsdRecord>),
+    /// A recorded log.
+    Log(Arc<BaseLog>),
+}
+
+impl From<BaseMotion> for BaseTrajectory {
+    /// The trajectory of an analytic motion (PSD motion with seed 0 and a 1 s
+    /// record; use [`BaseMotion::trajectory`] to choose).
+    fn from(m: BaseMotion) -> Self {
+        m.trajectory(NoiseSeed(0), 1.0)
+    }
+}
+
+impl BaseTrajectory {
+    /// The base's state at time `t`. Allocates nothing.
+    #[inline]
+    pub fn at(&self, t_s: f64) -> BaseState {
+        match self {
+            BaseTrajectory::Analytic(m) => m.at(t_s),
+            BaseTrajectory::Psd(r) => {
+                let (angles, rates) = r.at(t_s);
+                BaseState {
+                    angles_rad: angles,
+                    body_rates_rad_s: rates,
+                    ..BaseState::default()
+                }
+            }
+            BaseTrajectory::Log(l) => l.at(t_s),
+        }
+    }
 }
 
 /// The base's attitude and body rates at one instant.
@@ -114,6 +209,9 @@ pub struct BaseState {
     pub angles_rad: [f64; 3],
     /// Body rates `[p, q, r]` (roll, pitch, yaw axes), rad/s.
     pub body_rates_rad_s: [f64; 3],
+    /// The base's linear acceleration (specific force) in base axes, m/s^2
+    /// (zero unless a log gives it).
+    pub linear_acceleration_m_s2: [f64; 3],
 }
 
 impl BaseState {
@@ -133,10 +231,24 @@ impl BaseState {
 }
 
 impl BaseMotion {
-    /// The base's state at time `t`.
+    /// The motion ready to evaluate: PSD tables generated from `seed` for a run
+    /// of `duration_s` (before the loop: the record is the only allocation), a
+    /// log shared, an analytic profile as is.
+    pub fn trajectory(&self, seed: NoiseSeed, duration_s: f64) -> BaseTrajectory {
+        match self {
+            BaseMotion::Psd(p) => BaseTrajectory::Psd(Arc::new(p.generate(seed, duration_s))),
+            BaseMotion::Csv(c) => BaseTrajectory::Log(Arc::clone(&c.log)),
+            other => BaseTrajectory::Analytic(other.clone()),
+        }
+    }
+
+    /// The base's state at time `t` for the analytic profiles; PSD and CSV motion
+    /// need their data: evaluate their [`BaseMotion::trajectory`] (here a log is
+    /// read as loaded, PSD motion reads as a base at rest).
     pub fn at(&self, t_s: f64) -> BaseState {
         match self {
-            BaseMotion::None => BaseState::default(),
+            BaseMotion::None | BaseMotion::Psd(_) => BaseState::default(),
+            BaseMotion::Csv(c) => c.log.at(t_s),
             BaseMotion::ConstantRate {
                 roll_rad_s,
                 pitch_rad_s,
@@ -185,9 +297,18 @@ impl BaseMotion {
     }
 
     /// Checks the parameters; the error's field is relative to the base-motion table.
+    /// A CSV motion's file and column names are checked where the file is read
+    /// (the scenario loader).
     pub fn validate(&self) -> Result<(), ParamError> {
         match self {
             BaseMotion::None | BaseMotion::PaperEq15 => Ok(()),
+            BaseMotion::Psd(p) => p.validate(),
+            BaseMotion::Csv(c) => {
+                if let Some(g) = c.max_gap_s {
+                    crate::check::positive("max_gap_s", g)?;
+                }
+                Ok(())
+            }
             BaseMotion::ConstantRate {
                 roll_rad_s,
                 pitch_rad_s,
@@ -242,7 +363,7 @@ impl BaseMotion {
 }
 
 /// Body rates from attitude angles `[phi, theta, psi]` and their rates.
-fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinematics) -> BaseState {
+pub(crate) fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinematics) -> BaseState {
     let body = match kinematics {
         Kinematics::AngleRates => rates,
         Kinematics::EulerZyx => {
@@ -260,6 +381,7 @@ fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinematics) -> Base
     BaseState {
         angles_rad: angles,
         body_rates_rad_s: body,
+        linear_acceleration_m_s2: [0.0; 3],
     }
 }
 
@@ -314,8 +436,8 @@ mod tests {
     #[test]
     fn projection_on_the_gimbal_axes() {
         let s = BaseState {
-            angles_rad: [0.0; 3],
             body_rates_rad_s: [0.1, 0.2, 0.3],
+            ..BaseState::default()
         };
         assert_eq!(s.projected_rates_rad_s(0.0), [0.3, 0.2]);
         let w = s.projected_rates_rad_s(core::f64::consts::FRAC_PI_2);

@@ -11,7 +11,8 @@
 //! - [`allan`]: the overlapping Allan deviation (IEEE 952), to check noise models;
 //! - [`actuator`]: command resolution, current-loop bandwidth, torque ripple and cogging;
 //! - [`timing`]: random sampling jitter;
-//! - [`base_motion`]: the vehicle's motion, eq. (15), and its projection on the axes;
+//! - [`base_motion`]: the vehicle's motion, eq. (15), random vibration from PSD
+//!   tables, recorded logs, and its projection on the axes;
 //! - [`check`]: the range checks every crate reading user input shares.
 //!
 //! Everything is a pure function of state and input, in SI units; the time loop
@@ -39,7 +40,9 @@ pub mod sensors;
 pub mod timing;
 
 pub use actuator::{ActuatorParams, CurrentLoop};
-pub use base_motion::{BaseMotion, BaseState, Kinematics, Sinusoid};
+pub use base_motion::{
+    BaseMotion, BaseState, BaseTrajectory, CsvMotion, Kinematics, PsdMotion, Sinusoid,
+};
 pub use noise::NoiseSeed;
 pub use params::{
     AXIS_NAMES, AZ, AxisDrive, AxisFriction, AxisParams, EL, FrictionModel, Inertia, LuGreParams,

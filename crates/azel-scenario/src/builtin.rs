@@ -12,6 +12,9 @@ pub struct BuiltinScenario {
     pub path: &'static str,
     /// The file's text, as written.
     pub text: &'static str,
+    /// The data files the scenario reads (a replayed log), as repository paths;
+    /// built in too ([`builtin_file`]).
+    pub files: &'static [&'static str],
 }
 
 impl BuiltinScenario {
@@ -28,11 +31,15 @@ impl BuiltinScenario {
 
 macro_rules! builtin {
     ($name:literal, $description:literal) => {
+        builtin!($name, $description, [])
+    };
+    ($name:literal, $description:literal, [$($file:literal),*]) => {
         BuiltinScenario {
             name: $name,
             description: $description,
             path: concat!("scenarios/", $name, ".toml"),
             text: include_str!(concat!("../../../scenarios/", $name, ".toml")),
+            files: &[$(concat!("scenarios/", $file)),*],
         }
     };
     ($dir:literal / $name:literal, $description:literal) => {
@@ -41,6 +48,7 @@ macro_rules! builtin {
             description: $description,
             path: concat!("scenarios/", $dir, "/", $name, ".toml"),
             text: include_str!(concat!("../../../scenarios/", $dir, "/", $name, ".toml")),
+            files: &[],
         }
     };
 }
@@ -63,6 +71,20 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Figs. 10-11 LuGre case with a consumer MEMS gyro (ICM-20602 class): noise, bias drift, 1 % scale"
     ),
     builtin!(
+        "vehicle-vibration-psd",
+        "Cascade, zero inertial rate on a vehicle with random angular vibration from PSD tables (0.5-50 Hz)"
+    ),
+    builtin!(
+        "replay-eq15-csv",
+        "Figs. 10-11 with the base motion (15) replayed from a 10 Hz CSV log of its rates",
+        ["data/eq15-rates-10hz.csv"]
+    ),
+    builtin!(
+        "replay-vehicle-log",
+        "Cascade, zero inertial rate, base motion replayed from a recorded-like 50 Hz IMU log",
+        ["data/vehicle-imu-log.csv"]
+    ),
+    builtin!(
         "paper" / "fig8-position-steps",
         "Figs. 8-9: position steps on both axes, PD + ellipse + fine controller, static friction"
     ),
@@ -79,6 +101,37 @@ static BUILTINS: &[BuiltinScenario] = &[
         "Comparison: single loop with static friction compensation on the LuGre plant, base motion (15)"
     ),
 ];
+
+/// The data files built in (logs the built-in scenarios replay): repository
+/// path and text.
+static FILES: &[(&str, &str)] = &[
+    (
+        "scenarios/data/eq15-rates-10hz.csv",
+        include_str!("../../../scenarios/data/eq15-rates-10hz.csv"),
+    ),
+    (
+        "scenarios/data/vehicle-imu-log.csv",
+        include_str!("../../../scenarios/data/vehicle-imu-log.csv"),
+    ),
+];
+
+/// The built-in data file at repository path `path` (e.g.
+/// `scenarios/data/eq15-rates-10hz.csv`).
+pub fn builtin_file(path: &str) -> Option<&'static str> {
+    FILES.iter().find(|(p, _)| *p == path).map(|(_, t)| *t)
+}
+
+impl BuiltinScenario {
+    /// The scenario's data files: the path relative to the scenario file (as its
+    /// `file` field names it) and the text, to write beside a copy.
+    pub fn data_files(&self) -> impl Iterator<Item = (&'static str, &'static str)> {
+        let dir = self.path.rsplit_once('/').map_or("", |(d, _)| d);
+        self.files.iter().filter_map(move |p| {
+            let rel = p.strip_prefix(dir)?.trim_start_matches('/');
+            Some((rel, builtin_file(p)?))
+        })
+    }
+}
 
 /// All built-in scenarios, in the order `azel scenarios` lists them.
 pub fn builtins() -> &'static [BuiltinScenario] {
@@ -102,6 +155,11 @@ mod tests {
             assert_eq!(s.name, b.name, "{}: file name vs entry", b.path);
             assert_eq!(s.description, b.description, "{}: description", b.path);
             assert!(!b.description.contains('\n'));
+            assert_eq!(b.data_files().count(), b.files.len(), "{}", b.name);
+        }
+        // Every built-in data file is some scenario's.
+        for (p, _) in FILES {
+            assert!(builtins().iter().any(|b| b.files.contains(p)), "{p}");
         }
     }
 

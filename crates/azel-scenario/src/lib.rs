@@ -12,6 +12,7 @@
 //! assert_eq!(s.plant.azimuth.drive.gear_ratio, 108.0);
 //! ```
 
+pub mod base_log;
 pub mod builtin;
 pub mod control;
 pub mod error;
@@ -24,7 +25,7 @@ pub mod validate;
 pub use builtin::{BuiltinScenario, builtin, builtins};
 pub use control::{ControlConfig, ControlMode, DesignChoice, InertialLawChoice, SpecLimits};
 pub use error::{InputError, InputErrorKind, Location, ScenarioError};
-pub use load::{defaults_table, load_file, load_str};
+pub use load::{defaults_table, load_file, load_str, load_str_in};
 pub use resolve::{Resolved, Warning, resolve, resolve_with_design, simulate};
 pub use schema::{
     InitialState, OpenLoop, Profile, ProfileNames, RAD_PER_S, RADIANS, Scenario,

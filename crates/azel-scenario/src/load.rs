@@ -56,21 +56,48 @@ pub fn load_file(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         path: path.to_path_buf(),
         source,
     })?;
-    load_str(&text, &path.display().to_string())
+    let dir = path.parent().unwrap_or(Path::new(""));
+    load_str_in(
+        &text,
+        &path.display().to_string(),
+        super::base_log::Origin::Folder(dir),
+    )
 }
 
 /// Loads a scenario from TOML text: fills the defaults, deserializes strictly and
 /// validates. `origin` names the text in messages (a file path, `builtin:<name>`).
+///
+/// A CSV base motion's `file` is read relative to the current folder, or for an
+/// origin `builtin:NAME` among the files built in beside that scenario
+/// ([`super::base_log`]).
 pub fn load_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+    let builtin = origin
+        .strip_prefix("builtin:")
+        .and_then(super::builtin::builtin)
+        .map(|b| b.path);
+    let from = builtin.map_or(
+        super::base_log::Origin::Text,
+        super::base_log::Origin::Builtin,
+    );
+    load_str_in(text, origin, from)
+}
+
+/// As [`load_str`], with the place a CSV base motion's `file` is relative to.
+pub fn load_str_in(
+    text: &str,
+    origin: &str,
+    from: super::base_log::Origin<'_>,
+) -> Result<Scenario, ScenarioError> {
     let src = Source::parse(text, origin).map_err(ScenarioError::Input)?;
     let mut merged = defaults_table();
     merge(&mut merged, src.user.clone(), "");
-    let scenario: Scenario = src
+    let mut scenario: Scenario = src
         .deserialize_table(merged)
         .map_err(ScenarioError::Input)?;
     scenario
         .validate()
         .map_err(|e| ScenarioError::Input(src.field_error(&e)))?;
+    super::base_log::attach(&mut scenario, &src, from)?;
     Ok(scenario)
 }
 

@@ -15,7 +15,9 @@
 //! natural_frequency_hz = 30.0
 //!
 //! [base_motion]                     # BaseMotion, replaced as a whole
-//! kind = "paper-eq15"               #   none | constant-rate | sinusoids | paper-eq15
+//! kind = "paper-eq15"               #   none | constant-rate | sinusoids | paper-eq15 | psd | csv
+//!                                   # psd: roll_rate_psd = [[f_hz, (rad/s)^2/Hz], ...] (and pitch_, yaw_)
+//!                                   # csv: file = "log.csv" (beside this file), columns = { ... }
 //!
 //! [initial]                         # InitialState (defaults: at rest at zero)
 //! theta_rad = 0.4

@@ -8,7 +8,7 @@
 
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
-use azel_plant::{BaseMotion, BaseState, FrictionModel, PlatformParams};
+use azel_plant::{BaseState, BaseTrajectory, FrictionModel, PlatformParams};
 
 /// Number of state components.
 pub const N: usize = 8;
@@ -89,8 +89,8 @@ impl AxisMode {
 pub struct PlantModel {
     /// The platform.
     pub params: PlatformParams,
-    /// The vehicle's motion.
-    pub base: BaseMotion,
+    /// The vehicle's motion, ready to evaluate (PSD motion generated, logs read).
+    pub base: BaseTrajectory,
 }
 
 impl PlantModel {

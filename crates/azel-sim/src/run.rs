@@ -82,7 +82,9 @@ pub fn integrator_for(spec: &RunSpec) -> Integrator {
     y0[V + 1] = i.theta_dot_rad_s;
     let model = PlantModel {
         params: spec.plant,
-        base: spec.base_motion.clone(),
+        base: spec
+            .base_motion
+            .trajectory(azel_plant::NoiseSeed(spec.simulation.seed), spec.duration_s),
     };
     Integrator::new(
         model,
@@ -111,6 +113,19 @@ pub fn refuse_unsimulated(spec: &RunSpec) -> Result<(), SimError> {
             spec.simulation.sampling_jitter_s,
             "random sampling jitter (the engine samples at t_k = k T exactly)",
         ));
+    }
+    // A replayed log must have been read (by the scenario loader) and cover the run.
+    if let azel_plant::BaseMotion::Csv(c) = &spec.base_motion
+        && c.log.span_s() < spec.duration_s
+    {
+        return Err(SimError::Invalid {
+            field: "base_motion.file".into(),
+            value: format!("{:?} ({} rows, {} s)", c.file, c.log.rows(), c.log.span_s()),
+            allowed: format!(
+                "a log read by the scenario loader that covers the run's {} s",
+                spec.duration_s
+            ),
+        });
     }
     for (name, axis) in azel_plant::AXIS_NAMES.iter().zip(spec.plant.axes()) {
         if let Some(f) = axis.actuator.current_loop_bandwidth_hz {

@@ -21,7 +21,10 @@ pub fn integrator_with(
     h: f64,
 ) -> Integrator {
     Integrator::new(
-        PlantModel { params, base },
+        PlantModel {
+            params,
+            base: base.into(),
+        },
         y0,
         GyroParams::default(),
         h,
