@@ -61,11 +61,12 @@ pub fn attach(
             )));
         }
     }
+    let written = format!("{:?}", c.file);
     let file_err = |allowed: String| {
         ScenarioError::Input(src.error(
             InputErrorKind::OutOfRange,
             "base_motion.file",
-            None,
+            Some(written.clone()),
             allowed,
             None,
         ))

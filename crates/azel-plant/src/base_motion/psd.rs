@@ -45,15 +45,17 @@
 //!
 //! - Spectrum: a realization's periodogram scatters as `χ²₂/2` about `S(f_k)` per
 //!   line; averaged over the `M` lines of an octave its relative standard
-//!   deviation is `1/sqrt(M)` (below 3 % for the test's octaves). The Welch
-//!   estimate of the interpolated rate agrees with the table within 15 % averaged
-//!   per octave.
-//! - Variance: the realized mean square of the rate is within
-//!   `~ 1 / sqrt(N_eff)` of `∫ S df` (`N_eff` the number of lines in the band,
-//!   weighted by `S`: thousands for a 60 s record over a 1-100 Hz table, well
-//!   under 5 % on the RMS).
-//! - Interpolation: Catmull-Rom at `f / f_s <= 1/16` reproduces a sinusoid's
-//!   amplitude within 0.4 % (its gain is `1 - O((f/f_s)^3)`).
+//!   deviation is `1/sqrt(M)`. The Welch estimate of the interpolated rate
+//!   (600 s at 1 kHz, off the record's grid) is within 5 % of the table in every
+//!   octave of three tables (the test allows 15 %).
+//! - Variance: the realized mean square of the rate is within about
+//!   `1 / sqrt(N_eff)` of `∫ S df` (`N_eff` the number of lines in the band,
+//!   weighted by `S`: tens of thousands for 600 s over 1-100 Hz); measured within
+//!   0.5 % on the RMS (the test allows 5 %).
+//! - Interpolation: Catmull-Rom's gain is `1 - O((f/f_s)^3)`; at the top octave
+//!   (64-100 Hz, `f/f_s` up to 1/16) the Welch ratio is 1.00 within 1.5 %. Its
+//!   derivative is less accurate (0.7 % at 1/16), which is why the angle has its
+//!   own record rather than being differentiated or integrated at run time.
 //! - Record length: `T_rec >= max(duration, 8 / f_min)` rounded up to a power of
 //!   two of samples, at most [`MAX_RECORD_SAMPLES`] (2^20; 8 MB per signal,
 //!   48 MB for three axes' rates and angles). A run longer than `T_rec` (only when
