@@ -187,7 +187,7 @@ impl BaseTrajectory {
     /// The base's state at time `t`. Allocates nothing.
     #[inline]
     pub fn at(&self, t_s: f64) -> BaseState {
-        match self {
+        let mut s = match self {
             BaseTrajectory::Analytic(m) => m.at(t_s),
             BaseTrajectory::Psd(r) => {
                 let (angles, rates) = r.at(t_s);
@@ -198,7 +198,9 @@ impl BaseTrajectory {
                 }
             }
             BaseTrajectory::Log(l) => l.at(t_s),
-        }
+        };
+        s.t_s = t_s;
+        s
     }
 }
 
@@ -209,9 +211,13 @@ pub struct BaseState {
     pub angles_rad: [f64; 3],
     /// Body rates `[p, q, r]` (roll, pitch, yaw axes), rad/s.
     pub body_rates_rad_s: [f64; 3],
-    /// The base's linear acceleration (specific force) in base axes, m/s^2
-    /// (zero unless a log gives it).
-    pub linear_acceleration_m_s2: [f64; 3],
+    /// The specific force on the base (what an accelerometer on it reads,
+    /// acceleration minus gravity) in base axes (x forward, y right, z down), m/s^2,
+    /// where a log gives it; `None`: gravity alone, seen through the attitude
+    /// (`disturbance::base_specific_force_m_s2`).
+    pub specific_force_m_s2: Option<[f64; 3]>,
+    /// The time of this state, s.
+    pub t_s: f64,
 }
 
 impl BaseState {
@@ -246,6 +252,12 @@ impl BaseMotion {
     /// need their data: evaluate their [`BaseMotion::trajectory`] (here a log is
     /// read as loaded, PSD motion reads as a base at rest).
     pub fn at(&self, t_s: f64) -> BaseState {
+        let mut state = self.at_untimed(t_s);
+        state.t_s = t_s;
+        state
+    }
+
+    fn at_untimed(&self, t_s: f64) -> BaseState {
         match self {
             BaseMotion::None | BaseMotion::Psd(_) => BaseState::default(),
             BaseMotion::Csv(c) => c.log.at(t_s),
@@ -381,7 +393,8 @@ pub(crate) fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinemati
     BaseState {
         angles_rad: angles,
         body_rates_rad_s: body,
-        linear_acceleration_m_s2: [0.0; 3],
+        specific_force_m_s2: None,
+        t_s: 0.0,
     }
 }
 

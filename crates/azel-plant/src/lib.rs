@@ -13,6 +13,7 @@
 //! - [`timing`]: random sampling jitter;
 //! - [`base_motion`]: the vehicle's motion, eq. (15), random vibration from PSD
 //!   tables, recorded logs, and its projection on the axes;
+//! - [`disturbance`]: mass imbalance, cable restraint and extra torques;
 //! - [`check`]: the range checks every crate reading user input shares.
 //!
 //! Everything is a pure function of state and input, in SI units; the time loop
@@ -32,6 +33,7 @@ pub mod actuator;
 pub mod allan;
 pub mod base_motion;
 pub mod check;
+pub mod disturbance;
 pub mod dynamics;
 pub mod friction;
 pub mod noise;

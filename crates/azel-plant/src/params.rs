@@ -177,6 +177,13 @@ pub struct AxisParams {
     pub actuator: crate::actuator::ActuatorParams,
     /// Friction coefficients.
     pub friction: AxisFriction,
+    /// Imbalance, cable restraint and extra torque (default: none, the paper's
+    /// spring-balanced head).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::disturbance::AxisDisturbance::is_none"
+    )]
+    pub disturbance: crate::disturbance::AxisDisturbance,
 }
 
 impl AxisParams {
@@ -259,6 +266,7 @@ impl PlatformParams {
                     amplifier_limit_v: 10.0,
                 },
                 actuator: Default::default(),
+                disturbance: Default::default(),
                 friction: AxisFriction {
                     positive: side(61.0, 5.0, 6.0),
                     negative: side(39.0, 50.0, 52.0),
@@ -275,6 +283,7 @@ impl PlatformParams {
                     amplifier_limit_v: 10.0,
                 },
                 actuator: Default::default(),
+                disturbance: Default::default(),
                 friction: AxisFriction {
                     positive: side(30.0, 15.0, 30.0),
                     negative: side(59.0, 31.0, 60.0),
@@ -314,6 +323,9 @@ impl PlatformParams {
             axis.actuator
                 .validate()
                 .map_err(|e| e.prefixed(&format!("{name}.actuator")))?;
+            axis.disturbance
+                .validate()
+                .map_err(|e| e.prefixed(&format!("{name}.disturbance")))?;
             for (side_name, s) in [
                 ("positive", &axis.friction.positive),
                 ("negative", &axis.friction.negative),

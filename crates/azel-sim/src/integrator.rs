@@ -320,7 +320,7 @@ impl Integrator {
             }
             (_, AxisMode::Stuck) => {
                 let f = &self.model.params.axes()[axis].friction;
-                let net = self.model.net_torque_nm(y, drive)[axis];
+                let net = self.model.net_torque_nm(y, drive, &self.base_now)[axis];
                 Some((
                     Event::Breakaway,
                     (f.positive.static_nm - net).min(f.negative.static_nm + net),
@@ -417,7 +417,7 @@ impl Integrator {
                 self.modes[axis] = AxisMode::Sliding { direction: -d };
             }
             (Event::Breakaway, _) => {
-                let net = self.model.net_torque_nm(&self.y, drive)[axis];
+                let net = self.model.net_torque_nm(&self.y, drive, &self.base_now)[axis];
                 let f = &self.model.params.axes()[axis].friction;
                 let direction = stribeck::breakaway_direction(f, net).unwrap_or(net.signum());
                 self.modes[axis] = AxisMode::Sliding { direction };
@@ -429,7 +429,7 @@ impl Integrator {
     /// within the breakaway torque of the side it pushes, else slides that way.
     fn arrive_at_rest(&mut self, axis: usize, drive: [f64; 2]) {
         self.y[V + axis] = 0.0;
-        let net = self.model.net_torque_nm(&self.y, drive)[axis];
+        let net = self.model.net_torque_nm(&self.y, drive, &self.base_now)[axis];
         let f = &self.model.params.axes()[axis].friction;
         self.modes[axis] = match stribeck::breakaway_direction(f, net) {
             Some(direction) => AxisMode::Sliding { direction },

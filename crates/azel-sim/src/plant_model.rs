@@ -1,11 +1,13 @@
 //! The plant as the integrator sees it: the state vector, the per-axis friction
-//! mode, and the right-hand side of eq. (2) with friction (3) or (16).
+//! mode, and the right-hand side of eq. (2) with friction (3) or (16) and the
+//! disturbance torques of `azel_plant::disturbance` (imbalance, cable, extra).
 //!
 //! State vector `y` (SI): `[psi, theta, psi_dot, theta_dot, z_psi, z_theta,
 //! phi_az, phi_el]`, where `z` are the LuGre bristle deflections (unused by the
 //! other friction laws) and `phi` the inertial angles of the axes (the integrals of
 //! their inertial rates: the pointing error of Fig. 11 under a zero rate setpoint).
 
+use azel_plant::disturbance;
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
 use azel_plant::{BaseState, BaseTrajectory, FrictionModel, PlatformParams};
@@ -115,12 +117,33 @@ impl PlantModel {
         [0, 1].map(|i| drive_nm[i] + a[i].ripple_torque_nm(y[Q + i], drive_nm[i]))
     }
 
-    /// Net torque (drive with ripple and cogging, minus Coriolis/centrifugal) on
-    /// each axis at state `y`, N m.
+    /// The shaft torque plus the disturbance torques (imbalance, cable, extra:
+    /// `azel_plant::disturbance`) at `y` with the base in state `base`, N m.
     #[inline]
-    pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [f64; 2] {
+    pub fn applied_torque_nm(
+        &self,
+        y: &[f64; N],
+        drive_nm: [f64; 2],
+        base: &BaseState,
+    ) -> [f64; 2] {
+        let shaft = self.shaft_torque_nm(y, drive_nm);
+        let d = [
+            &self.params.azimuth.disturbance,
+            &self.params.elevation.disturbance,
+        ];
+        if d[0].is_none() && d[1].is_none() {
+            return shaft;
+        }
+        let tau = disturbance::torques_nm(d, [y[Q], y[Q + 1]], [y[V], y[V + 1]], base);
+        [shaft[0] + tau[0], shaft[1] + tau[1]]
+    }
+
+    /// Net torque (drive with ripple and cogging, plus the disturbances, minus
+    /// Coriolis/centrifugal) on each axis at state `y`, N m.
+    #[inline]
+    pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2], base: &BaseState) -> [f64; 2] {
         RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]])
-            .net_torque_nm(self.shaft_torque_nm(y, drive_nm))
+            .net_torque_nm(self.applied_torque_nm(y, drive_nm, base))
     }
 
     /// The LuGre relaxation rate `lambda` of each axis at `y` (0 for other laws), 1/s.
@@ -139,8 +162,9 @@ impl PlantModel {
         y: &[f64; N],
         modes: &[AxisMode; 2],
         drive_nm: [f64; 2],
+        base: &BaseState,
     ) -> [f64; 2] {
-        let net = self.net_torque_nm(y, drive_nm);
+        let net = self.net_torque_nm(y, drive_nm, base);
         let axes = self.params.axes();
         [0, 1].map(|i| {
             let f = &axes[i].friction;
@@ -185,7 +209,7 @@ impl PlantModel {
             trig.sin_cos(1, y[Q + 1]),
             [y[V], y[V + 1]],
         );
-        let net = rb.net_torque_nm(self.shaft_torque_nm(y, drive_nm));
+        let net = rb.net_torque_nm(self.applied_torque_nm(y, drive_nm, base));
         let axes = self.params.axes();
         let mut dy = [0.0; N];
         for i in 0..2 {

@@ -345,7 +345,7 @@ fn record(
     let y = it.state();
     let model = it.model();
     let drive = model.drive_torque_nm(command);
-    let friction = model.friction_torque_nm(y, it.modes(), drive);
+    let friction = model.friction_torque_nm(y, it.modes(), drive, it.base_state());
     let w = it.inertial_rates_rad_s();
     let lugre = model.params.friction_model == FrictionModel::Lugre;
     let stuck = |i: usize| {

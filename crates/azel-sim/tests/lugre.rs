@@ -41,9 +41,12 @@ fn steady_sliding_friction_is_the_stribeck_curve_over_a_speed_sweep() {
                 let y = it.state();
                 let name = format!("{} at {v} rad/s", AXIS_NAMES[axis]);
                 assert_rel(&format!("{name}: speed"), y[V + axis], v, 1e-6);
-                let friction =
-                    it.model()
-                        .friction_torque_nm(y, it.modes(), it.model().drive_torque_nm(cmd))[axis];
+                let friction = it.model().friction_torque_nm(
+                    y,
+                    it.modes(),
+                    it.model().drive_torque_nm(cmd),
+                    it.base_state(),
+                )[axis];
                 let curve = sign * side.stribeck_nm(v_target) + side.viscous_nm_s_per_rad * v;
                 assert_rel(
                     &format!("{name}: friction vs Stribeck curve"),

@@ -108,6 +108,42 @@ pub(crate) fn show(name: &str, resolved: bool) -> Result<Status, Failure> {
     Ok(Status::Ok)
 }
 
+/// `azel scenarios show NAME --copy DIR`: writes the built-in scenario `NAME` as
+/// `DIR/NAME.toml` and the data files it reads at their paths relative to it
+/// (`DIR/data/LOG.csv`), so the copy loads and runs from DIR. Creates DIR and
+/// its subfolders; refuses, before writing anything, to replace an existing file.
+pub(crate) fn copy_builtin(name: &str, dir: &Path) -> Result<Status, Failure> {
+    let Some(b) = scenario::builtin(name) else {
+        let names: Vec<&str> = scenario::builtins().iter().map(|b| b.name).collect();
+        return Err(Failure::BadInput(format!(
+            "{name}: --copy takes a built-in scenario's name: {}",
+            names.join(", ")
+        )));
+    };
+    let mut files = vec![(dir.join(format!("{}.toml", b.name)), b.text)];
+    files.extend(b.data_files().map(|(rel, text)| (dir.join(rel), text)));
+    if let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
+        return Err(Failure::BadInput(format!(
+            "{}: exists; --copy writes only new files (choose another DIR or remove it)",
+            p.display()
+        )));
+    }
+    for (p, text) in &files {
+        if let Some(parent) = p.parent() {
+            fs::create_dir_all(parent).map_err(|e| {
+                Failure::BadInput(format!(
+                    "{}: cannot create the folder: {e}",
+                    parent.display()
+                ))
+            })?;
+        }
+        azel_sim::output::write_atomic(p, text.as_bytes())
+            .map_err(|e| Failure::BadInput(format!("{}: cannot write: {e}", p.display())))?;
+        crate::outln!("wrote {}", p.display());
+    }
+    Ok(Status::Ok)
+}
+
 /// The flags of `azel run`.
 pub(crate) struct RunArgs {
     /// `--out DIR`.

@@ -151,6 +151,11 @@ enum ScenariosAction {
         /// Print the fully resolved scenario, every default filled in.
         #[arg(long)]
         resolved: bool,
+        /// Instead of printing, write a built-in scenario and the data files it
+        /// reads (a replayed log) into DIR, as `DIR/NAME.toml` beside its files;
+        /// refuses to replace a file that exists.
+        #[arg(long, value_name = "DIR", conflicts_with = "resolved")]
+        copy: Option<std::path::PathBuf>,
     },
 }
 
@@ -317,8 +322,16 @@ fn dispatch(cli: Cli) -> Result<Status, Failure> {
         Some(Command::Identify(args)) => identify_cmd::identify(args),
         Some(Command::Scenarios { action: None }) => commands::list(),
         Some(Command::Scenarios {
-            action: Some(ScenariosAction::Show { name, resolved }),
-        }) => commands::show(&name, resolved),
+            action:
+                Some(ScenariosAction::Show {
+                    name,
+                    resolved,
+                    copy,
+                }),
+        }) => match copy {
+            Some(dir) => commands::copy_builtin(&name, &dir),
+            None => commands::show(&name, resolved),
+        },
     }
 }
 

@@ -8,11 +8,12 @@
 //! | `t_s` | time, s (required; strictly increasing) |
 //! | `roll_rate_rad_s`, `pitch_rate_rad_s`, `yaw_rate_rad_s` | body rates `p, q, r`, rad/s |
 //! | `roll_rad`, `pitch_rad`, `yaw_rad` | attitude angles `phi, theta, psi`, rad |
-//! | `accel_x_m_s2`, `accel_y_m_s2`, `accel_z_m_s2` | base linear acceleration (specific force) in base axes, m/s^2 |
+//! | `accel_x_m_s2`, `accel_y_m_s2`, `accel_z_m_s2` | specific force (an accelerometer's reading: acceleration minus gravity) in base axes, x forward, y right, z down, m/s^2 (about `(0, 0, -9.81)` at rest); used by the imbalance torques |
 //!
 //! A log with other names maps them (`columns = { roll_rate_rad_s = "gyro_x" }` in
 //! the scenario: standard name = name in the file). Every header column must be a
-//! standard name or mapped to one; a column the log lacks reads as zero. Lines that
+//! standard name or mapped to one; a rate or angle column the log lacks reads as
+//! zero, and without acceleration columns the imbalance sees gravity alone. Lines that
 //! are empty or start with `#` are skipped.
 //!
 //! # Time
@@ -405,7 +406,9 @@ impl BaseLog {
             }
             body_state(angles, rates, self.kinematics)
         };
-        state.linear_acceleration_m_s2 = accel;
+        if self.has_acceleration() {
+            state.specific_force_m_s2 = Some(accel);
+        }
         state
     }
 }

@@ -1,0 +1,418 @@
+//! Disturbance torques on each axis beside the motor and friction: mass imbalance
+//! (gravity and the base's linear acceleration acting on an off-axis centre of
+//! mass), cable restraint (a spring and damper about a neutral angle), and an
+//! extra sinusoidal torque for anything else (Hilkert 2008, Masten 2008: the
+//! usual disturbance list of an inertially stabilized platform).
+//!
+//! # Frames (right-handed, the aerospace convention of roll, pitch and yaw)
+//!
+//! - Base: `x` forward, `y` right, `z` down; the azimuth axis is the base's `z`.
+//! - Azimuth body: the base turned by `psi` about `z`.
+//! - Head: the azimuth body turned by `theta` about its `y` (the elevation axis);
+//!   `theta > 0` raises the boresight `x`.
+//!
+//! # Imbalance
+//!
+//! A mass `m` whose centre sits at `r` from the axis (in the frame of the body the
+//! axis turns: azimuth body for azimuth, head for elevation) feels, in the base's
+//! accelerating frame, the force `-m f`, `f` the specific force (what an
+//! accelerometer on the base reads: `f = a - g`, so `(0, 0, -g)` at rest and
+//! level, z down). Its torque about the axis is the axis component of
+//!
+//! ```text
+//! tau = r x (-m f_body),   f_body = R^T f_base
+//! ```
+//!
+//! so at rest on a level base a head with its centre a distance `r_x` along the
+//! boresight holds `tau_theta = -m g r_x cos(theta)` (the boresight drops). The
+//! potential is `V = m f_body . r` (`tau = -dV/dq`): the torque is conservative.
+//! `f_base` is the base log's specific force where it gives one
+//! (`BaseState::specific_force_m_s2`), otherwise gravity, `g = 9.80665 m/s^2`,
+//! seen through the base's attitude: `f_base = g (sin theta_c, -sin phi_c cos
+//! theta_c, -cos phi_c cos theta_c)`. The azimuth imbalance is the azimuth body's
+//! own (without the head), in its frame; the head's imbalance loads both axes (its
+//! offset seen from the azimuth axis is `R_y(theta) r`), so the torques derive from
+//! one potential on a tilted or accelerating base too. The inertias of eq. (2)
+//! are taken to include the masses.
+//!
+//! # Cable
+//!
+//! `tau = -k (q - q_0) - c q_dot`: a linear torsion spring of stiffness `k` about
+//! the neutral angle `q_0` and a viscous damper `c` (cable bundles and slip-ring
+//! drag; the spring's energy `k (q - q_0)^2 / 2` joins the potential).
+//!
+//! # Extra torque
+//!
+//! `tau = offset + A sin(2 pi f t + phase)`, N m (e.g. a wind load, a bearing's
+//! once-per-revolution torque).
+//!
+//! All terms are evaluated with the plant's state and the base's state at the same
+//! instant (the integrator's stage), and enter eq. (2) beside the drive torque, so
+//! the stick/slip logic sees them as it sees the motor's. Units: SI (N m, rad,
+//! rad/s, kg, m).
+
+use serde::{Deserialize, Serialize};
+
+use crate::ParamError;
+use crate::base_motion::BaseState;
+use crate::check::{MAX_FREQUENCY_HZ, finite, in_range};
+
+/// Standard gravity, m/s^2 (CGPM 1901).
+pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+
+/// The largest disturbance mass, kg.
+pub const MAX_MASS_KG: f64 = 1.0e4;
+/// The largest centre-of-mass offset per component, m.
+pub const MAX_OFFSET_M: f64 = 10.0;
+/// The largest cable stiffness, N m/rad, and damping, N m s/rad.
+pub const MAX_CABLE_COEFFICIENT: f64 = 1.0e7;
+/// The largest extra torque amplitude and offset, N m.
+pub const MAX_TORQUE_NM: f64 = 1.0e6;
+
+/// The disturbances of one axis (`[plant.AXIS.disturbance]`); all optional.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisDisturbance {
+    /// An off-axis centre of mass.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub imbalance: Option<Imbalance>,
+    /// Cable restraint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cable: Option<Cable>,
+    /// An extra sinusoidal torque.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque: Option<SineTorque>,
+}
+
+/// A mass whose centre is off the axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Imbalance {
+    /// The unbalanced mass, kg.
+    pub mass_kg: f64,
+    /// Its centre from the axis in the frame of the body the axis turns
+    /// (`[x, y, z]`: boresight, elevation axis, down at zero elevation), m.
+    pub offset_m: [f64; 3],
+}
+
+/// Cable restraint: a torsion spring and a damper about a neutral angle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cable {
+    /// Stiffness `k`, N m/rad.
+    pub stiffness_nm_per_rad: f64,
+    /// Damping `c`, N m s/rad.
+    #[serde(default)]
+    pub damping_nm_s_per_rad: f64,
+    /// The angle at which the spring is relaxed, rad.
+    #[serde(default)]
+    pub neutral_rad: f64,
+}
+
+/// `offset_nm + amplitude_nm sin(2 pi frequency_hz t + phase_rad)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineTorque {
+    /// Amplitude, N m.
+    pub amplitude_nm: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Phase, rad.
+    #[serde(default)]
+    pub phase_rad: f64,
+    /// Constant part, N m.
+    #[serde(default)]
+    pub offset_nm: f64,
+}
+
+impl AxisDisturbance {
+    /// Whether the axis has no disturbance (the file then writes none).
+    pub fn is_none(&self) -> bool {
+        *self == AxisDisturbance::default()
+    }
+
+    /// Checks the parameters; the field is relative to `disturbance`.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming the field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if let Some(i) = &self.imbalance {
+            in_range("imbalance.mass_kg", i.mass_kg, 0.0, MAX_MASS_KG, "kg")?;
+            for (k, r) in i.offset_m.iter().enumerate() {
+                in_range(
+                    &format!("imbalance.offset_m[{k}]"),
+                    *r,
+                    -MAX_OFFSET_M,
+                    MAX_OFFSET_M,
+                    "m",
+                )?;
+            }
+        }
+        if let Some(c) = &self.cable {
+            in_range(
+                "cable.stiffness_nm_per_rad",
+                c.stiffness_nm_per_rad,
+                0.0,
+                MAX_CABLE_COEFFICIENT,
+                "N m/rad",
+            )?;
+            in_range(
+                "cable.damping_nm_s_per_rad",
+                c.damping_nm_s_per_rad,
+                0.0,
+                MAX_CABLE_COEFFICIENT,
+                "N m s/rad",
+            )?;
+            in_range(
+                "cable.neutral_rad",
+                c.neutral_rad,
+                -crate::check::MAX_ANGLE_RAD,
+                crate::check::MAX_ANGLE_RAD,
+                "rad",
+            )?;
+        }
+        if let Some(t) = &self.torque {
+            in_range(
+                "torque.amplitude_nm",
+                t.amplitude_nm,
+                -MAX_TORQUE_NM,
+                MAX_TORQUE_NM,
+                "N m",
+            )?;
+            in_range(
+                "torque.offset_nm",
+                t.offset_nm,
+                -MAX_TORQUE_NM,
+                MAX_TORQUE_NM,
+                "N m",
+            )?;
+            in_range(
+                "torque.frequency_hz",
+                t.frequency_hz,
+                0.0,
+                MAX_FREQUENCY_HZ,
+                "Hz",
+            )?;
+            finite("torque.phase_rad", t.phase_rad)?;
+        }
+        Ok(())
+    }
+}
+
+/// The specific force on the base in base axes, m/s^2: the log's, or gravity
+/// through the base's attitude.
+#[inline]
+pub fn base_specific_force_m_s2(base: &BaseState) -> [f64; 3] {
+    if let Some(f) = base.specific_force_m_s2 {
+        return f;
+    }
+    let [phi, theta, _] = base.angles_rad;
+    let (sp, cp) = phi.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let g = STANDARD_GRAVITY_M_S2;
+    [g * st, -g * sp * ct, -g * cp * ct]
+}
+
+/// The specific force in the azimuth body's and the head's frames at `(psi, theta)`.
+#[inline]
+pub fn body_specific_forces(f_base: [f64; 3], psi_rad: f64, theta_rad: f64) -> [[f64; 3]; 2] {
+    let (sp, cp) = psi_rad.sin_cos();
+    let (st, ct) = theta_rad.sin_cos();
+    let fa = [
+        cp * f_base[0] + sp * f_base[1],
+        -sp * f_base[0] + cp * f_base[1],
+        f_base[2],
+    ];
+    let fh = [ct * fa[0] - st * fa[2], fa[1], st * fa[0] + ct * fa[2]];
+    [fa, fh]
+}
+
+/// The disturbance torque on each axis, `[azimuth, elevation]`, N m, at angles
+/// `q`, rates `v` and base state `base` (whose `t_s` times the extra torque).
+#[inline]
+pub fn torques_nm(
+    axes: [&AxisDisturbance; 2],
+    q_rad: [f64; 2],
+    v_rad_s: [f64; 2],
+    base: &BaseState,
+) -> [f64; 2] {
+    let mut tau = [0.0; 2];
+    let needs_force = axes.iter().any(|a| a.imbalance.is_some());
+    let forces = if needs_force {
+        body_specific_forces(base_specific_force_m_s2(base), q_rad[0], q_rad[1])
+    } else {
+        [[0.0; 3]; 2]
+    };
+    for i in 0..2 {
+        let d = axes[i];
+        if let Some(im) = &d.imbalance {
+            let (r, f) = (im.offset_m, forces[i]);
+            // Axis component of r x (-m f): z for azimuth, y for elevation.
+            let cross = if i == 0 {
+                r[0] * f[1] - r[1] * f[0]
+            } else {
+                r[2] * f[0] - r[0] * f[2]
+            };
+            tau[i] -= im.mass_kg * cross;
+            if i == 1 {
+                // The head's mass also loads the azimuth axis: its offset in the
+                // azimuth body's frame, r_a = R_y(theta) r, crossed with the force.
+                let (st, ct) = q_rad[1].sin_cos();
+                let ra = [ct * r[0] + st * r[2], r[1], -st * r[0] + ct * r[2]];
+                let fa = forces[0];
+                tau[0] -= im.mass_kg * (ra[0] * fa[1] - ra[1] * fa[0]);
+            }
+        }
+        if let Some(c) = &d.cable {
+            tau[i] -= c.stiffness_nm_per_rad * (q_rad[i] - c.neutral_rad)
+                + c.damping_nm_s_per_rad * v_rad_s[i];
+        }
+        if let Some(t) = &d.torque {
+            let w = core::f64::consts::TAU * t.frequency_hz;
+            tau[i] += t.offset_nm + t.amplitude_nm * (w * base.t_s + t.phase_rad).sin();
+        }
+    }
+    tau
+}
+
+/// The potential energy of the imbalances and cable springs, J (`tau = -dV/dq`
+/// for the conservative parts), with the specific force held at `f_base`.
+pub fn potential_energy_j(axes: [&AxisDisturbance; 2], q_rad: [f64; 2], f_base: [f64; 3]) -> f64 {
+    let forces = body_specific_forces(f_base, q_rad[0], q_rad[1]);
+    let mut v = 0.0;
+    for i in 0..2 {
+        if let Some(im) = &axes[i].imbalance {
+            let f = forces[i];
+            v += im.mass_kg
+                * (f[0] * im.offset_m[0] + f[1] * im.offset_m[1] + f[2] * im.offset_m[2]);
+        }
+        if let Some(c) = &axes[i].cable {
+            v += 0.5 * c.stiffness_nm_per_rad * (q_rad[i] - c.neutral_rad).powi(2);
+        }
+    }
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn head(mass_kg: f64, offset_m: [f64; 3]) -> AxisDisturbance {
+        AxisDisturbance {
+            imbalance: Some(Imbalance { mass_kg, offset_m }),
+            ..Default::default()
+        }
+    }
+
+    /// At rest on a level base: `tau = -m g r cos(theta)` for an offset `r` along
+    /// the boresight (the boresight drops); an offset along `z` is a pendulum.
+    #[test]
+    fn static_imbalance_torque_is_m_g_r_cos_theta() {
+        let none = AxisDisturbance::default();
+        let (m, r) = (2.0, 0.05);
+        let el = head(m, [r, 0.0, 0.0]);
+        for theta in [-1.2, -0.3, 0.0, 0.4, 1.0] {
+            let t = torques_nm([&none, &el], [0.3, theta], [0.0; 2], &BaseState::default());
+            let want = -m * STANDARD_GRAVITY_M_S2 * r * theta.cos();
+            assert!((t[1] - want).abs() < 1e-12, "{theta}: {} vs {want}", t[1]);
+            assert_eq!(t[0], 0.0);
+        }
+        // An offset along z (below the axis at zero elevation) is a pendulum:
+        // tau = -m g r_z sin(theta), restoring toward theta = 0.
+        let el = head(m, [0.0, 0.0, r]);
+        let t = torques_nm([&none, &el], [0.0, 0.5], [0.0; 2], &BaseState::default());
+        assert!((t[1] + m * STANDARD_GRAVITY_M_S2 * r * 0.5f64.sin()).abs() < 1e-12);
+    }
+
+    /// The torques are minus the gradient of the potential (central differences).
+    #[test]
+    fn torques_derive_from_the_potential() {
+        let az = AxisDisturbance {
+            imbalance: Some(Imbalance {
+                mass_kg: 3.0,
+                offset_m: [0.02, -0.01, 0.03],
+            }),
+            cable: Some(Cable {
+                stiffness_nm_per_rad: 4.0,
+                damping_nm_s_per_rad: 0.0,
+                neutral_rad: 0.2,
+            }),
+            torque: None,
+        };
+        let el = AxisDisturbance {
+            imbalance: Some(Imbalance {
+                mass_kg: 1.5,
+                offset_m: [0.04, 0.01, -0.02],
+            }),
+            cable: Some(Cable {
+                stiffness_nm_per_rad: 2.0,
+                damping_nm_s_per_rad: 0.0,
+                neutral_rad: -0.1,
+            }),
+            torque: None,
+        };
+        let base = BaseState {
+            specific_force_m_s2: Some([1.2, -0.7, -9.6]),
+            ..BaseState::default()
+        };
+        let f = base.specific_force_m_s2.unwrap();
+        let (q, h) = ([0.7, 0.3], 1e-6);
+        let t = torques_nm([&az, &el], q, [0.0; 2], &base);
+        for i in 0..2 {
+            let (mut a, mut b) = (q, q);
+            a[i] -= h;
+            b[i] += h;
+            let grad = (potential_energy_j([&az, &el], b, f)
+                - potential_energy_j([&az, &el], a, f))
+                / (2.0 * h);
+            assert!(
+                (t[i] + grad).abs() < 1e-7,
+                "axis {i}: {} vs {}",
+                t[i],
+                -grad
+            );
+        }
+    }
+
+    #[test]
+    fn gravity_follows_the_base_attitude() {
+        let level = base_specific_force_m_s2(&BaseState::default());
+        assert_eq!(level, [0.0, 0.0, -STANDARD_GRAVITY_M_S2]);
+        // Nose up by 0.1 rad: gravity gains a forward component of the specific force.
+        let up = BaseState {
+            angles_rad: [0.0, 0.1, 0.0],
+            ..BaseState::default()
+        };
+        let f = base_specific_force_m_s2(&up);
+        assert!((f[0] - STANDARD_GRAVITY_M_S2 * 0.1f64.sin()).abs() < 1e-12);
+        let n = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+        assert!((n - STANDARD_GRAVITY_M_S2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let d = AxisDisturbance {
+            cable: Some(Cable {
+                stiffness_nm_per_rad: -1.0,
+                damping_nm_s_per_rad: 0.0,
+                neutral_rad: 0.0,
+            }),
+            ..Default::default()
+        };
+        assert_eq!(
+            d.validate().unwrap_err().field,
+            "cable.stiffness_nm_per_rad"
+        );
+        assert_eq!(
+            head(-1.0, [0.0; 3]).validate().unwrap_err().field,
+            "imbalance.mass_kg"
+        );
+        assert_eq!(
+            head(1.0, [0.0, f64::NAN, 0.0])
+                .validate()
+                .unwrap_err()
+                .field,
+            "imbalance.offset_m[1]"
+        );
+    }
+}
