@@ -1,0 +1,190 @@
+//! The disturbance torques in the integrated plant against closed forms.
+//!
+//! - Imbalance against a spring: a head whose centre of mass sits `r` along the
+//!   boresight feels `-m g r cos(theta)` (gravity's moment arm is the horizontal
+//!   distance `r cos(theta)`); a cable spring `k` about 0 holds it where
+//!   `k theta + m g r cos(theta) = 0` (solved here by Newton's method).
+//! - Cable: a frictionless axis of inertia `J` on a spring `k` and damper `c` is a
+//!   damped oscillator `J q'' + c q' + k q = 0`: it rings at
+//!   `w_d = w_n sqrt(1 - zeta^2)`, `w_n = sqrt(k/J)`, `zeta = c / (2 sqrt(k J))`,
+//!   and successive peaks shrink by `exp(-zeta w_n T_d)`.
+//! - Energy: without friction, damping or drive, eq. (2) with the imbalance and the
+//!   cable springs is conservative (the torques are `-dV/dq` of
+//!   `V = m f_body . r + k (q - q_0)^2 / 2`), so `T + V` is constant.
+
+mod common;
+
+use azel_plant::disturbance::{
+    AxisDisturbance, Cable, Imbalance, STANDARD_GRAVITY_M_S2, potential_energy_j,
+};
+use azel_plant::dynamics::kinetic_energy_j;
+use azel_plant::{BaseMotion, FrictionModel, PlatformParams};
+use azel_sim::plant_model::{Q, V};
+use azel_testing::{assert_abs, assert_rel};
+use common::*;
+
+const G: f64 = STANDARD_GRAVITY_M_S2;
+
+fn params(az: AxisDisturbance, el: AxisDisturbance) -> PlatformParams {
+    let mut p = PlatformParams::paper(FrictionModel::None);
+    p.azimuth.disturbance = az;
+    p.elevation.disturbance = el;
+    p
+}
+
+fn cable(k: f64, c: f64, q0: f64) -> Option<Cable> {
+    Some(Cable {
+        stiffness_nm_per_rad: k,
+        damping_nm_s_per_rad: c,
+        neutral_rad: q0,
+    })
+}
+
+#[test]
+fn imbalance_settles_where_the_spring_holds_it() {
+    let (m, r, k, c) = (5.0, 0.2, 30.0, 40.0);
+    let el = AxisDisturbance {
+        imbalance: Some(Imbalance {
+            mass_kg: m,
+            offset_m: [r, 0.0, 0.0],
+        }),
+        cable: cable(k, c, 0.0),
+        torque: None,
+    };
+    let h = 5e-4;
+    let mut it = integrator_with(
+        params(AxisDisturbance::default(), el),
+        BaseMotion::None,
+        at_rest(0.0, 0.0),
+        h,
+    );
+    // The static torque at the start: -m g r cos(0).
+    let net = it
+        .model()
+        .net_torque_nm(it.state(), [0.0; 2], it.base_state());
+    assert_rel(
+        "holding torque at theta = 0, N m",
+        net[1],
+        -m * G * r,
+        1e-12,
+    );
+    run_constant(&mut it, [0.0, 0.0], 60.0, h);
+    // Newton on g(theta) = k theta + m g r cos(theta).
+    let mut theta: f64 = 0.0;
+    for _ in 0..50 {
+        theta -= (k * theta + m * G * r * theta.cos()) / (k - m * G * r * theta.sin());
+    }
+    let y = it.state();
+    assert_abs("equilibrium theta, rad", y[Q + 1], theta, 1e-9);
+    assert_abs("at rest, rad/s", y[V + 1], 0.0, 1e-9);
+    // And the holding torque there is m g r cos(theta), balanced by the spring.
+    assert_rel(
+        "spring torque, N m",
+        -k * y[Q + 1],
+        m * G * r * theta.cos(),
+        1e-7,
+    );
+}
+
+#[test]
+fn cable_rings_at_the_damped_natural_frequency() {
+    let (k, c) = (2000.0, 20.0);
+    let j = PlatformParams::paper(FrictionModel::None)
+        .inertia
+        .iyy2_kg_m2;
+    let wn = (k / j).sqrt();
+    let zeta = c / (2.0 * (k * j).sqrt());
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let el = AxisDisturbance {
+        cable: cable(k, c, 0.0),
+        ..Default::default()
+    };
+    let h = 1e-4;
+    let mut it = integrator_with(
+        params(AxisDisturbance::default(), el),
+        BaseMotion::None,
+        at_rest(0.0, 0.01),
+        h,
+    );
+    // Record peaks (velocity sign changes from + to -) over several periods.
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    let mut prev = (0.0, it.state()[V + 1], it.state()[Q + 1]);
+    for step in 1..=200_000 {
+        it.advance([0.0, 0.0], (step - 1) as f64 * h, 1).unwrap();
+        let (t, v, q) = (step as f64 * h, it.state()[V + 1], it.state()[Q + 1]);
+        if prev.1 > 0.0 && v <= 0.0 {
+            // Linear interpolation of the velocity zero; the angle at the closer end.
+            let f = prev.1 / (prev.1 - v);
+            peaks.push((prev.0 + f * h, q.max(prev.2)));
+        }
+        prev = (t, v, q);
+        if peaks.len() == 6 {
+            break;
+        }
+    }
+    assert_eq!(peaks.len(), 6, "six peaks");
+    let period = (peaks[5].0 - peaks[1].0) / 4.0;
+    assert_rel("damped period, s", period, std::f64::consts::TAU / wd, 1e-4);
+    let decay = (peaks[5].1 / peaks[1].1).powf(0.25);
+    assert_rel("decay per period", decay, (-zeta * wn * period).exp(), 1e-3);
+}
+
+#[test]
+fn energy_is_conserved_with_imbalance_and_cable() {
+    let az = AxisDisturbance {
+        imbalance: Some(Imbalance {
+            mass_kg: 4.0,
+            offset_m: [0.1, -0.05, 0.02],
+        }),
+        cable: cable(50.0, 0.0, 0.3),
+        torque: None,
+    };
+    let el = AxisDisturbance {
+        imbalance: Some(Imbalance {
+            mass_kg: 6.0,
+            offset_m: [0.15, 0.02, -0.04],
+        }),
+        cable: cable(80.0, 0.0, -0.2),
+        torque: None,
+    };
+    let h = 2.5e-4;
+    let y0 = moving(0.2, 0.4, 0.6, -0.5);
+    // A base held tilted (roll 0.1, pitch -0.15 rad, at rest: a sinusoid of zero
+    // frequency and phase pi/2): gravity has components in every base axis.
+    let tilt = |a: f64| {
+        vec![azel_plant::Sinusoid {
+            amplitude_rad: a,
+            frequency_rad_s: 0.0,
+            phase_rad: std::f64::consts::FRAC_PI_2,
+        }]
+    };
+    let base = BaseMotion::Sinusoids {
+        roll: tilt(0.1),
+        pitch: tilt(-0.15),
+        yaw: vec![],
+        kinematics: Default::default(),
+    };
+    let f = azel_plant::disturbance::base_specific_force_m_s2(&base.at(0.0));
+    assert!(f[0].abs() > 1.0 && f[1].abs() > 0.5, "tilted: {f:?}");
+    let p = params(az, el);
+    let mut it = integrator_with(p, base, y0, h);
+    let energy = |y: &[f64; 8]| {
+        kinetic_energy_j(&p.inertia, y[Q + 1], [y[V], y[V + 1]])
+            + potential_energy_j(
+                [&p.azimuth.disturbance, &p.elevation.disturbance],
+                [y[Q], y[Q + 1]],
+                f,
+            )
+    };
+    let e0 = energy(&y0);
+    let mut worst: f64 = 0.0;
+    let mut range = (f64::MAX, f64::MIN);
+    for k in 0..1000 {
+        it.advance([0.0, 0.0], k as f64 * 0.01, 40).unwrap();
+        let y = it.state();
+        worst = worst.max(((energy(y) - e0) / e0).abs());
+        range = (range.0.min(y[Q + 1]), range.1.max(y[Q + 1]));
+    }
+    assert!(range.1 - range.0 > 0.3, "the head swings: {range:?}");
+    assert!(worst < 1e-8, "relative energy drift {worst:e}");
+}
