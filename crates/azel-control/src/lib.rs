@@ -18,6 +18,7 @@
 //!   first-order low-pass, with wrap-around) for gimbals without a tachometer.
 //! * [`platform`]: both axes, mode selection from the setpoint kind, bumpless
 //!   mode switching and the fallback for non-finite measurements.
+//! * [`travel`]: soft travel limits (setpoints kept inside the travel with a margin).
 //!
 //! Units are SI and named in the fields (`kp_v_per_rad`, `sample_time_s`,
 //! `limit_v`); arrays `[T; 2]` are `[azimuth, elevation]`. Gains are plain `Copy`
@@ -104,6 +105,7 @@ pub mod platform;
 pub mod position;
 pub mod rate;
 pub mod schedule;
+pub mod travel;
 
 pub use cascade::{CascadeAxis, CascadeGains, CascadeRegion};
 pub use error::ConfigError;
@@ -116,3 +118,4 @@ pub use platform::{
 pub use position::{PositionAxis, PositionGains, PositionRegion};
 pub use rate::{EncoderRateConfig, EncoderRateEstimator};
 pub use schedule::{KiPoint, KiSchedule, MAX_KI_POINTS};
+pub use travel::TravelLimit;

@@ -31,6 +31,12 @@
 //! returned command is always finite and within `±limit_v` of its axis (every
 //! block saturates and maps NaN to a defined value).
 //!
+//! # Soft travel limits
+//!
+//! [`PlatformController::with_travel_limits`] keeps each axis's setpoint inside
+//! its travel with a margin ([`crate::travel`]): the clamped setpoint is what the
+//! mode's controller (and a bumpless transfer) sees.
+//!
 //! Axis indexing everywhere: `[azimuth, elevation]`.
 
 use crate::cascade::{CascadeAxis, CascadeGains};
@@ -38,6 +44,7 @@ use crate::error::{ConfigError, positive};
 use crate::friction::{FrictionCompAxis, FrictionCompGains};
 use crate::num::saturate;
 use crate::position::{PositionAxis, PositionGains};
+use crate::travel::TravelLimit;
 use num_traits::Float;
 
 /// Index of the azimuth axis in `[T; 2]` arrays.
@@ -133,6 +140,7 @@ pub struct PlatformController<T> {
     last_command_v: [T; 2],
     faults: u32,
     last_step_faulted: bool,
+    travel: [Option<TravelLimit<T>>; 2],
 }
 
 impl<T: Float> PlatformController<T> {
@@ -175,7 +183,32 @@ impl<T: Float> PlatformController<T> {
             last_command_v: zero,
             faults: 0,
             last_step_faulted: false,
+            travel: [None, None],
         })
+    }
+
+    /// The same controller with soft travel limits per axis (`None`: unlimited;
+    /// [`crate::travel`]): position setpoints clamped into the soft band, inertial
+    /// rate setpoints clamped to draw an axis past it back.
+    ///
+    /// # Errors
+    /// [`ConfigError`] located at `travel[axis]`.
+    pub fn with_travel_limits(
+        mut self,
+        limits: [Option<TravelLimit<T>>; 2],
+    ) -> Result<Self, ConfigError> {
+        for (axis, l) in limits.iter().enumerate() {
+            if let Some(l) = l {
+                l.validate().map_err(|e| e.at("travel", axis))?;
+            }
+        }
+        self.travel = limits;
+        Ok(self)
+    }
+
+    /// The soft travel limits per axis.
+    pub fn travel_limits(&self) -> &[Option<TravelLimit<T>>; 2] {
+        &self.travel
     }
 
     /// The configuration.
@@ -256,7 +289,7 @@ impl<T: Float> PlatformController<T> {
         hold(&mut self.held.encoder_rad, &meas.encoder_rad, &mut bad);
         hold(&mut self.held.tach_rad_s, &meas.tach_rad_s, &mut bad);
         hold(&mut self.held.gyro_rad_s, &meas.gyro_rad_s, &mut bad);
-        let (mode, sp) = match setpoint {
+        let (mode, mut sp) = match setpoint {
             Setpoint::Position(p) => {
                 hold(&mut self.held_position_rad, p, &mut bad);
                 (Mode::Position, self.held_position_rad)
@@ -266,6 +299,14 @@ impl<T: Float> PlatformController<T> {
                 (Mode::Inertial, self.held_rate_rad_s)
             }
         };
+        for (i, limit) in self.travel.iter().enumerate() {
+            if let Some(l) = limit {
+                sp[i] = match mode {
+                    Mode::Position => l.clamp_position(sp[i]),
+                    Mode::Inertial => l.clamp_rate(sp[i], self.held.encoder_rad[i]),
+                };
+            }
+        }
         self.faults = self.faults.saturating_add(bad);
         self.last_step_faulted = bad > 0;
         let m = self.held;
