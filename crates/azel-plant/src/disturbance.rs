@@ -46,6 +46,22 @@
 //! `tau = offset + A sin(2 pi f t + phase)`, N m (e.g. a wind load, a bearing's
 //! once-per-revolution torque).
 //!
+//! # End stops
+//!
+//! Past an end `q_end` of the travel the axis meets a stiff, damped contact,
+//! `tau = -k (q - q_end) - c q_dot` (Kelvin-Voigt: linear, with the closed form of
+//! a damped half-oscillation: restitution `e = exp(-zeta pi / sqrt(1 - zeta^2))`,
+//! `zeta = c / (2 sqrt(k J))`; like that model it may pull slightly just before
+//! separation). The contact is part of the right-hand side: the integrator does
+//! not locate its onset, so the step containing it sees a kink in the torque. The
+//! scenario bounds the stiffness by the step (`sqrt(k/J) step_s <= 0.5`, so a
+//! contact spans at least six steps); `azel-sim/tests/disturbance.rs` measures the
+//! restitution and penetration against the closed form: at `sqrt(k/J) step_s =
+//! 0.25` within 1.7 % and 2.2 %, below 0.6 % at an eighth of the step, not
+//! converging smoothly (the error depends on where the onset falls in a step).
+//! Locating the contact as an event, as the stick/slip switches are, would remove
+//! that; it is not done yet.
+//!
 //! All terms are evaluated with the plant's state and the base's state at the same
 //! instant (the integrator's stage), and enter eq. (2) beside the drive torque, so
 //! the stick/slip logic sees them as it sees the motor's. Units: SI (N m, rad,
@@ -66,6 +82,12 @@ pub const MAX_MASS_KG: f64 = 1.0e4;
 pub const MAX_OFFSET_M: f64 = 10.0;
 /// The largest cable stiffness, N m/rad, and damping, N m s/rad.
 pub const MAX_CABLE_COEFFICIENT: f64 = 1.0e7;
+/// The largest end-stop stiffness, N m/rad (the scenario also bounds it by the
+/// integration step: `sqrt(k / J) step_s <= END_STOP_MAX_W_STEP`).
+pub const MAX_END_STOP_STIFFNESS: f64 = 1.0e9;
+/// The largest `sqrt(k / J) * step_s` of an end-stop contact: the contact's
+/// half-period `pi / w` then spans at least `2 pi` steps.
+pub const END_STOP_MAX_W_STEP: f64 = 0.5;
 /// The largest extra torque amplitude and offset, N m.
 pub const MAX_TORQUE_NM: f64 = 1.0e6;
 
@@ -82,6 +104,40 @@ pub struct AxisDisturbance {
     /// An extra sinusoidal torque.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub torque: Option<SineTorque>,
+    /// Hard end stops (usually the elevation axis's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub end_stops: Option<EndStops>,
+}
+
+/// Hard end stops: a stiff, damped contact (Kelvin-Voigt) past each end of the
+/// travel, `tau = -k (q - q_end) - c q_dot` while the axis is beyond `q_end`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EndStops {
+    /// The lower stop, rad.
+    pub lower_rad: f64,
+    /// The upper stop, rad (`> lower_rad`).
+    pub upper_rad: f64,
+    /// Contact stiffness `k`, N m/rad.
+    pub stiffness_nm_per_rad: f64,
+    /// Contact damping `c`, N m s/rad.
+    #[serde(default)]
+    pub damping_nm_s_per_rad: f64,
+}
+
+impl EndStops {
+    /// The contact torque at angle `q` and rate `v`, N m (0 inside the travel).
+    #[inline]
+    pub fn torque_nm(&self, q_rad: f64, v_rad_s: f64) -> f64 {
+        let penetration = if q_rad > self.upper_rad {
+            q_rad - self.upper_rad
+        } else if q_rad < self.lower_rad {
+            q_rad - self.lower_rad
+        } else {
+            return 0.0;
+        };
+        -self.stiffness_nm_per_rad * penetration - self.damping_nm_s_per_rad * v_rad_s
+    }
 }
 
 /// A mass whose centre is off the axis.
@@ -169,6 +225,32 @@ impl AxisDisturbance {
                 -crate::check::MAX_ANGLE_RAD,
                 crate::check::MAX_ANGLE_RAD,
                 "rad",
+            )?;
+        }
+        if let Some(e) = &self.end_stops {
+            let a = crate::check::MAX_ANGLE_RAD;
+            in_range("end_stops.lower_rad", e.lower_rad, -a, a, "rad")?;
+            in_range("end_stops.upper_rad", e.upper_rad, -a, a, "rad")?;
+            if e.upper_rad <= e.lower_rad {
+                return Err(ParamError::new(
+                    "end_stops.upper_rad",
+                    e.upper_rad,
+                    format!("greater than end_stops.lower_rad = {} rad", e.lower_rad),
+                ));
+            }
+            in_range(
+                "end_stops.stiffness_nm_per_rad",
+                e.stiffness_nm_per_rad,
+                0.0,
+                MAX_END_STOP_STIFFNESS,
+                "N m/rad",
+            )?;
+            in_range(
+                "end_stops.damping_nm_s_per_rad",
+                e.damping_nm_s_per_rad,
+                0.0,
+                MAX_CABLE_COEFFICIENT,
+                "N m s/rad",
             )?;
         }
         if let Some(t) = &self.torque {
@@ -267,6 +349,9 @@ pub fn torques_nm(
             tau[i] -= c.stiffness_nm_per_rad * (q_rad[i] - c.neutral_rad)
                 + c.damping_nm_s_per_rad * v_rad_s[i];
         }
+        if let Some(e) = &d.end_stops {
+            tau[i] += e.torque_nm(q_rad[i], v_rad_s[i]);
+        }
         if let Some(t) = &d.torque {
             let w = core::f64::consts::TAU * t.frequency_hz;
             tau[i] += t.offset_nm + t.amplitude_nm * (w * base.t_s + t.phase_rad).sin();
@@ -337,7 +422,7 @@ mod tests {
                 damping_nm_s_per_rad: 0.0,
                 neutral_rad: 0.2,
             }),
-            torque: None,
+            ..Default::default()
         };
         let el = AxisDisturbance {
             imbalance: Some(Imbalance {
@@ -349,7 +434,7 @@ mod tests {
                 damping_nm_s_per_rad: 0.0,
                 neutral_rad: -0.1,
             }),
-            torque: None,
+            ..Default::default()
         };
         let base = BaseState {
             specific_force_m_s2: Some([1.2, -0.7, -9.6]),

@@ -123,6 +123,7 @@ impl Scenario {
             .validate()
             .map_err(|e| FieldError::from_param("base_motion", e))?;
         self.validate_simulation()?;
+        self.validate_end_stops()?;
         self.validate_initial()?;
         match (&self.open_loop, &self.control) {
             (Some(_), Some(_)) => {
@@ -136,6 +137,38 @@ impl Scenario {
             (Some(ol), None) => validate_open_loop(ol)?,
             (None, Some(c)) => self.validate_control(c)?,
             (None, None) => {}
+        }
+        Ok(())
+    }
+
+    /// An end stop's contact must be resolved by the plant step:
+    /// `sqrt(k / J_min) step_s <= END_STOP_MAX_W_STEP` (`J_min` the axis's least
+    /// inertia: `I_yy2` for elevation, `I_zz1 + min(I_xx2, I_zz2)` for azimuth).
+    fn validate_end_stops(&self) -> Result<(), FieldError> {
+        use azel_plant::disturbance::END_STOP_MAX_W_STEP;
+        let i = &self.plant.inertia;
+        let j_min = [i.izz1_kg_m2 + i.ixx2_kg_m2.min(i.izz2_kg_m2), i.iyy2_kg_m2];
+        let h = self.simulation.step_s;
+        for (axis, (name, a)) in azel_plant::AXIS_NAMES
+            .iter()
+            .zip(self.plant.axes())
+            .enumerate()
+        {
+            if let Some(e) = &a.disturbance.end_stops {
+                let k_max = j_min[axis] * (END_STOP_MAX_W_STEP / h).powi(2);
+                if e.stiffness_nm_per_rad > k_max {
+                    return Err(FieldError::new(
+                        format!("plant.{name}.disturbance.end_stops.stiffness_nm_per_rad"),
+                        e.stiffness_nm_per_rad,
+                        format!(
+                            "at most J (0.5 / step_s)^2 = {k_max:.4e} N m/rad, so the plant step \
+                             resolves the contact (sqrt(k/J) step_s <= {END_STOP_MAX_W_STEP}, \
+                             J = {} kg m^2, step_s = {h} s); or a smaller simulation.step_s",
+                            j_min[axis]
+                        ),
+                    ));
+                }
+            }
         }
         Ok(())
     }

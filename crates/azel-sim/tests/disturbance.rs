@@ -8,6 +8,11 @@
 //!   damped oscillator `J q'' + c q' + k q = 0`: it rings at
 //!   `w_d = w_n sqrt(1 - zeta^2)`, `w_n = sqrt(k/J)`, `zeta = c / (2 sqrt(k J))`,
 //!   and successive peaks shrink by `exp(-zeta w_n T_d)`.
+//! - End stop: a stiff, damped contact `J q'' = -k (q - q_end) - c q'` entered at
+//!   speed `v0` is half a damped oscillation: it leaves at `-e v0`,
+//!   `e = exp(-zeta pi / sqrt(1 - zeta^2))`, after penetrating
+//!   `(v0 / w_d) exp(-zeta w_n t*) sin(w_d t*)`, `t* = atan2(sqrt(1 - zeta^2), zeta) / w_d`
+//!   (to the accuracy an unlocated contact onset allows: see the test).
 //! - Energy: without friction, damping or drive, eq. (2) with the imbalance and the
 //!   cable springs is conservative (the torques are `-dV/dq` of
 //!   `V = m f_body . r + k (q - q_0)^2 / 2`), so `T + V` is constant.
@@ -15,7 +20,7 @@
 mod common;
 
 use azel_plant::disturbance::{
-    AxisDisturbance, Cable, Imbalance, STANDARD_GRAVITY_M_S2, potential_energy_j,
+    AxisDisturbance, Cable, EndStops, Imbalance, STANDARD_GRAVITY_M_S2, potential_energy_j,
 };
 use azel_plant::dynamics::kinetic_energy_j;
 use azel_plant::{BaseMotion, FrictionModel, PlatformParams};
@@ -49,7 +54,7 @@ fn imbalance_settles_where_the_spring_holds_it() {
             offset_m: [r, 0.0, 0.0],
         }),
         cable: cable(k, c, 0.0),
-        torque: None,
+        ..Default::default()
     };
     let h = 5e-4;
     let mut it = integrator_with(
@@ -137,7 +142,7 @@ fn energy_is_conserved_with_imbalance_and_cable() {
             offset_m: [0.1, -0.05, 0.02],
         }),
         cable: cable(50.0, 0.0, 0.3),
-        torque: None,
+        ..Default::default()
     };
     let el = AxisDisturbance {
         imbalance: Some(Imbalance {
@@ -145,7 +150,7 @@ fn energy_is_conserved_with_imbalance_and_cable() {
             offset_m: [0.15, 0.02, -0.04],
         }),
         cable: cable(80.0, 0.0, -0.2),
-        torque: None,
+        ..Default::default()
     };
     let h = 2.5e-4;
     let y0 = moving(0.2, 0.4, 0.6, -0.5);
@@ -187,4 +192,68 @@ fn energy_is_conserved_with_imbalance_and_cable() {
     }
     assert!(range.1 - range.0 > 0.3, "the head swings: {range:?}");
     assert!(worst < 1e-8, "relative energy drift {worst:e}");
+}
+
+/// Restitution and penetration of one contact at plant step `h`: (e, delta_max).
+fn bounce(h: f64, k: f64, c: f64, v0: f64) -> (f64, f64) {
+    let upper = 0.05;
+    let el = AxisDisturbance {
+        end_stops: Some(EndStops {
+            lower_rad: -0.5,
+            upper_rad: upper,
+            stiffness_nm_per_rad: k,
+            damping_nm_s_per_rad: c,
+        }),
+        ..Default::default()
+    };
+    let p = params(AxisDisturbance::default(), el);
+    let mut it = integrator_with(p, BaseMotion::None, moving(0.0, 0.0, 0.0, v0), h);
+    let steps = (0.5 / h).round() as u32;
+    let mut deepest: f64 = 0.0;
+    for n in 0..steps {
+        it.advance([0.0, 0.0], f64::from(n) * h, 1).unwrap();
+        deepest = deepest.max(it.state()[Q + 1] - upper);
+    }
+    (-it.state()[V + 1] / v0, deepest)
+}
+
+#[test]
+fn end_stop_contact_matches_the_damped_half_oscillation() {
+    let j = PlatformParams::paper(FrictionModel::None)
+        .inertia
+        .iyy2_kg_m2;
+    // w_n = 500 rad/s: sqrt(k/J) step_s = 0.25 at the default 0.5 ms step.
+    let (k, zeta, v0) = (5.0e6, 0.2, 0.2);
+    let c = 2.0 * zeta * (k * j).sqrt();
+    let wn = (k / j).sqrt();
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let e_want = (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp();
+    let t_star = (1.0 - zeta * zeta).sqrt().atan2(zeta) / wd;
+    let d_want = v0 / wd * (-zeta * wn * t_star).exp() * (wd * t_star).sin();
+    let mut errors = Vec::new();
+    for h in [5e-4, 2.5e-4, 1.25e-4, 6.25e-5] {
+        let (e, d) = bounce(h, k, c, v0);
+        eprintln!(
+            "h = {h:e} s: restitution {e:.5} (closed form {e_want:.5}), penetration {d:.4e} rad ({d_want:.4e})"
+        );
+        errors.push(((e - e_want) / e_want, (d - d_want) / d_want));
+    }
+    // The contact's onset is not located by the integrator (a kink in the torque
+    // inside a step), so the error does not fall smoothly with the step: measured
+    // -1.7 % (restitution) and -2.2 % (penetration, sampled at the steps) at the
+    // default 0.5 ms, below 0.6 % at 62.5 µs.
+    assert!(
+        errors[0].0.abs() < 0.025,
+        "restitution error {:?}",
+        errors[0]
+    );
+    assert!(
+        errors[0].1.abs() < 0.03,
+        "penetration error {:?}",
+        errors[0]
+    );
+    assert!(
+        errors[3].0.abs() < 0.01 && errors[3].1.abs() < 0.01,
+        "fine step: {errors:?}"
+    );
 }
