@@ -46,7 +46,8 @@ impl<T: Float> TravelLimit<T> {
         finite(self.max_rad, "max_rad")?;
         let m = non_negative(self.margin_rad, "margin_rad")?;
         positive(self.return_gain_per_s, "return_gain_per_s")?;
-        if !(self.max_rad - m > self.min_rad + m) {
+        // The ends and margin are finite here, so `<=` is the negation of `>`.
+        if self.max_rad - m <= self.min_rad + m {
             return Err(ConfigError::new(
                 "max_rad",
                 "greater than min_rad + 2 margin_rad (a non-empty soft band)",

@@ -98,8 +98,8 @@ fn sampled(duration_s: f64, fs: f64, seed: u64) -> [Vec<f64>; 3] {
     for k in 0..n {
         // Off the generator's grid: a 1 kHz clock offset by a third of a sample.
         let s = traj.at((k as f64 + 1.0 / 3.0) / fs);
-        for i in 0..3 {
-            out[i].push(s.body_rates_rad_s[i]);
+        for (o, r) in out.iter_mut().zip(s.body_rates_rad_s) {
+            o.push(r);
         }
     }
     out

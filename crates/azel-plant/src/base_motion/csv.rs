@@ -495,8 +495,8 @@ mod tests {
             let (a, b) = (log.at(t - h).angles_rad, log.at(t + h).angles_rad);
             let d = [0, 1, 2].map(|i| (b[i] - a[i]) / (2.0 * h));
             let want = body_state(log.at(t).angles_rad, d, kin).body_rates_rad_s;
-            for i in 0..3 {
-                assert!((log.at(t).body_rates_rad_s[i] - want[i]).abs() < 1e-7);
+            for (got, want) in log.at(t).body_rates_rad_s.iter().zip(want) {
+                assert!((got - want).abs() < 1e-7, "{got} vs {want}");
             }
         }
     }
