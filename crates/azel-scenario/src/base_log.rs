@@ -7,7 +7,11 @@
 //! Where `file` is looked for: relative to the scenario file's folder
 //! ([`super::load_file`]); for a built-in scenario, among the files built in
 //! beside it ([`super::builtin::builtin_file`]); for text loaded with
-//! [`super::load_str`] under another origin, relative to the current folder.
+//! [`super::load_str`] under another origin, relative to the current folder, and
+//! when no such file exists and the path names a built-in log relative to
+//! `scenarios/` (`data/eq15-rates-10hz.csv`), that log: a built-in scenario's text
+//! printed by `azel scenarios show` and loaded again as text reads the same data.
+//! A scenario file on disk ([`super::load_file`]) reads only files beside it.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -83,6 +87,16 @@ pub fn attach(
                     )));
                 }
             }
+        }
+        Origin::Text
+            if !Path::new(&c.file).exists()
+                && super::builtin::builtin_file(&format!("scenarios/{}", c.file)).is_some() =>
+        {
+            // Text without a folder naming a built-in log (a built-in scenario's
+            // text, printed and loaded again): the built-in file.
+            let repo_path = format!("scenarios/{}", c.file);
+            let text = super::builtin::builtin_file(&repo_path).unwrap_or_default();
+            (text.to_string(), format!("builtin:{repo_path}"))
         }
         Origin::Folder(_) | Origin::Text => {
             let path = match origin {

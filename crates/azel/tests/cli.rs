@@ -745,3 +745,32 @@ fn impossible_timing_exits_2_naming_the_field_and_range() {
         .stderr_has("control.targets.sample_time_s")
         .stderr_has("simulation.control_rate_hz");
 }
+
+#[test]
+fn scenarios_show_copy_writes_the_scenario_beside_its_log() {
+    let d = Dir::new();
+    for b in builtins().iter().filter(|b| !b.files.is_empty()) {
+        let r = d.azel(&["scenarios", "show", b.name, "--copy", "copy"]);
+        r.code(0);
+        let toml = d.path().join("copy").join(format!("{}.toml", b.name));
+        assert_eq!(std::fs::read_to_string(&toml).unwrap(), b.text);
+        for (rel, text) in b.data_files() {
+            assert_eq!(
+                std::fs::read_to_string(d.path().join("copy").join(rel)).unwrap(),
+                text
+            );
+        }
+        // The copy loads from its folder to the built-in scenario, log and all.
+        assert_eq!(
+            azel_scenario::load_file(&toml).unwrap_or_else(|e| panic!("{e}")),
+            b.load().unwrap()
+        );
+        // A second copy would replace files: refused, nothing written.
+        d.azel(&["scenarios", "show", b.name, "--copy", "copy"])
+            .code(2)
+            .stderr_has("exists");
+    }
+    d.azel(&["scenarios", "show", "no-such", "--copy", "x"])
+        .code(2)
+        .stderr_has("built-in");
+}
