@@ -60,7 +60,7 @@ pub(crate) fn simulate_rate(
     let step = 0.5 * dt;
     let model = PlantModel {
         params: *plant,
-        base: BaseMotion::None,
+        base: BaseMotion::None.into(),
     };
     let mut sim = Integrator::new(model, y0, GyroParams::default(), step, MAX_RATE_RAD_S);
     out[0] = start.rate_rad_s;

@@ -12,7 +12,9 @@
 //! - [`resonance`]: the optional two-mass model of an axis's first structural mode;
 //! - [`actuator`]: command resolution, current-loop bandwidth, torque ripple and cogging;
 //! - [`timing`]: random sampling jitter;
-//! - [`base_motion`]: the vehicle's motion, eq. (15), and its projection on the axes;
+//! - [`base_motion`]: the vehicle's motion, eq. (15), random vibration from PSD
+//!   tables, recorded logs, and its projection on the axes;
+//! - [`disturbance`]: mass imbalance, cable restraint and extra torques;
 //! - [`check`]: the range checks every crate reading user input shares.
 //!
 //! Everything is a pure function of state and input, in SI units; the time loop
@@ -32,6 +34,7 @@ pub mod actuator;
 pub mod allan;
 pub mod base_motion;
 pub mod check;
+pub mod disturbance;
 pub mod dynamics;
 pub mod friction;
 pub mod noise;
@@ -41,7 +44,9 @@ pub mod sensors;
 pub mod timing;
 
 pub use actuator::{ActuatorParams, CurrentLoop};
-pub use base_motion::{BaseMotion, BaseState, Kinematics, Sinusoid};
+pub use base_motion::{
+    BaseMotion, BaseState, BaseTrajectory, CsvMotion, Kinematics, PsdMotion, Sinusoid,
+};
 pub use noise::NoiseSeed;
 pub use params::{
     AXIS_NAMES, AZ, AxisDrive, AxisFriction, AxisParams, EL, FrictionModel, Inertia, LuGreParams,

@@ -182,6 +182,13 @@ pub struct AxisParams {
     /// unset: a rigid axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub resonance: Option<crate::resonance::Resonance>,
+    /// Imbalance, cable restraint and extra torque (default: none, the paper's
+    /// spring-balanced head).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::disturbance::AxisDisturbance::is_none"
+    )]
+    pub disturbance: crate::disturbance::AxisDisturbance,
 }
 
 impl AxisParams {
@@ -265,6 +272,7 @@ impl PlatformParams {
                 },
                 actuator: Default::default(),
                 resonance: None,
+                disturbance: Default::default(),
                 friction: AxisFriction {
                     positive: side(61.0, 5.0, 6.0),
                     negative: side(39.0, 50.0, 52.0),
@@ -282,6 +290,7 @@ impl PlatformParams {
                 },
                 actuator: Default::default(),
                 resonance: None,
+                disturbance: Default::default(),
                 friction: AxisFriction {
                     positive: side(30.0, 15.0, 30.0),
                     negative: side(59.0, 31.0, 60.0),
@@ -335,6 +344,9 @@ impl PlatformParams {
             axis.actuator
                 .validate()
                 .map_err(|e| e.prefixed(&format!("{name}.actuator")))?;
+            axis.disturbance
+                .validate()
+                .map_err(|e| e.prefixed(&format!("{name}.disturbance")))?;
             for (side_name, s) in [
                 ("positive", &axis.friction.positive),
                 ("negative", &axis.friction.negative),

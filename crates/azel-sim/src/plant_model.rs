@@ -1,5 +1,6 @@
 //! The plant as the integrator sees it: the state vector, the per-axis friction
-//! mode, and the right-hand side of eq. (2) with friction (3) or (16).
+//! mode, and the right-hand side of eq. (2) with friction (3) or (16) and the
+//! disturbance torques of `azel_plant::disturbance` (imbalance, cable, extra).
 //!
 //! State vector `y` (SI): `[psi, theta, psi_dot, theta_dot, z_psi, z_theta,
 //! phi_az, phi_el, qm_az, qm_el, vm_az, vm_el]`, where `z` are the LuGre bristle
@@ -16,9 +17,10 @@
 //! A rigid axis computes exactly what it did before the two-mass model existed
 //! (the same operations in the same order: bit-identical, `tests/resonance.rs`).
 
+use azel_plant::disturbance;
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
-use azel_plant::{BaseMotion, BaseState, FrictionModel, PlatformParams, Resonance, SensorSide};
+use azel_plant::{BaseState, BaseTrajectory, FrictionModel, PlatformParams, Resonance, SensorSide};
 
 /// Number of state components.
 pub const N: usize = 12;
@@ -196,8 +198,8 @@ impl AxisMode {
 pub struct PlantModel {
     /// The platform.
     pub params: PlatformParams,
-    /// The vehicle's motion.
-    pub base: BaseMotion,
+    /// The vehicle's motion, ready to evaluate (PSD motion generated, logs read).
+    pub base: BaseTrajectory,
 }
 
 impl PlantModel {
@@ -294,30 +296,43 @@ impl PlantModel {
         })
     }
 
-    /// The torque on the load of each axis: the drive (with ripple and cogging)
-    /// of a rigid axis, the shaft torque of a two-mass axis, N m; and the drive.
+    /// The disturbance torques (imbalance, cable, extra: `azel_plant::disturbance`)
+    /// on the load of each axis at `y` with the base in state `base`, N m
+    /// (zero without disturbances).
     #[inline]
-    fn load_and_drive_torques_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [[f64; 2]; 2] {
-        let drive = self.shaft_torque_nm(y, drive_nm);
-        let load = [0, 1].map(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]));
-        [load, drive]
+    fn disturbance_torques_nm(&self, y: &[f64; N], base: &BaseState) -> [f64; 2] {
+        let d = [
+            &self.params.azimuth.disturbance,
+            &self.params.elevation.disturbance,
+        ];
+        if d[0].is_none() && d[1].is_none() {
+            return [0.0; 2];
+        }
+        disturbance::torques_nm(d, [y[Q], y[Q + 1]], [y[V], y[V + 1]], base)
+    }
+
+    /// The torque on the load of each axis given the motor torques `drive` (with
+    /// ripple and cogging): the drive of a rigid axis, the shaft torque of a
+    /// two-mass axis, plus the disturbances on the load, N m.
+    #[inline]
+    fn load_torques_nm(&self, y: &[f64; N], drive: [f64; 2], base: &BaseState) -> [f64; 2] {
+        let d = self.disturbance_torques_nm(y, base);
+        [0, 1].map(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]) + d[i])
     }
 
     /// Net torque on the friction-bearing side of each axis at state `y`, N m:
-    /// drive with ripple and cogging minus Coriolis/centrifugal on a rigid axis;
-    /// drive with ripple and cogging minus the shaft torque on the motor side of
-    /// a two-mass axis.
+    /// drive with ripple and cogging plus the disturbances minus
+    /// Coriolis/centrifugal on a rigid axis; drive with ripple and cogging minus
+    /// the shaft torque on the motor side of a two-mass axis.
     #[inline]
-    pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2]) -> [f64; 2] {
-        let [load, drive] = self.load_and_drive_torques_nm(y, drive_nm);
+    pub fn net_torque_nm(&self, y: &[f64; N], drive_nm: [f64; 2], base: &BaseState) -> [f64; 2] {
+        let drive = self.shaft_torque_nm(y, drive_nm);
+        let load = self.load_torques_nm(y, drive, base);
         let net =
             RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]).net_torque_nm(load);
-        [0, 1].map(|i| {
-            if self.resonance(i).is_some() {
-                drive[i] - load[i]
-            } else {
-                net[i]
-            }
+        [0, 1].map(|i| match self.shaft_coupling_nm(y, i) {
+            Some(shaft) => drive[i] - shaft,
+            None => net[i],
         })
     }
 
@@ -339,8 +354,9 @@ impl PlantModel {
         y: &[f64; N],
         modes: &[AxisMode; 2],
         drive_nm: [f64; 2],
+        base: &BaseState,
     ) -> [f64; 2] {
-        let net = self.net_torque_nm(y, drive_nm);
+        let net = self.net_torque_nm(y, drive_nm, base);
         let axes = self.params.axes();
         [0, 1].map(|i| {
             let f = &axes[i].friction;

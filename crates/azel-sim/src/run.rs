@@ -99,7 +99,9 @@ pub fn integrator_for(spec: &RunSpec) -> Integrator {
     let i = &spec.initial;
     let model = PlantModel {
         params: spec.plant,
-        base: spec.base_motion.clone(),
+        base: spec
+            .base_motion
+            .trajectory(azel_plant::NoiseSeed(spec.simulation.seed), spec.duration_s),
     };
     let y0 = model.initial_state(
         [i.psi_rad, i.theta_rad],
@@ -112,6 +114,28 @@ pub fn integrator_for(spec: &RunSpec) -> Integrator {
         spec.simulation.step_s,
         spec.simulation.max_rate_rad_s,
     )
+}
+
+/// Refuses, before the loop, a replayed base-motion log that was not read or
+/// does not cover the run.
+///
+/// # Errors
+/// [`SimError::Invalid`] naming `base_motion.file`.
+pub fn refuse_uncovered_log(spec: &RunSpec) -> Result<(), SimError> {
+    // A replayed log must have been read (by the scenario loader) and cover the run.
+    if let azel_plant::BaseMotion::Csv(c) = &spec.base_motion
+        && c.log.span_s() < spec.duration_s
+    {
+        return Err(SimError::Invalid {
+            field: "base_motion.file".into(),
+            value: format!("{:?} ({} rows, {} s)", c.file, c.log.rows(), c.log.span_s()),
+            allowed: format!(
+                "a log read by the scenario loader that covers the run's {} s",
+                spec.duration_s
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The amplifier commands as the DAC/PWM realizes them: each axis's command
@@ -154,6 +178,7 @@ pub fn simulate_observed(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunOutput, SimError> {
     let start = Instant::now();
+    refuse_uncovered_log(spec)?;
     let cost = crate::estimate::estimate(spec)?;
     let sim = &spec.simulation;
     let period = sim.sample_period_s();
@@ -450,7 +475,7 @@ fn record(
 ) {
     let y = it.state();
     let model = it.model();
-    let friction = model.friction_torque_nm(y, it.modes(), it.drive_torque_nm());
+    let friction = model.friction_torque_nm(y, it.modes(), it.drive_torque_nm(), it.base_state());
     let w = it.inertial_rates_rad_s();
     let lugre = model.params.friction_model == FrictionModel::Lugre;
     let stuck = |i: usize| {
