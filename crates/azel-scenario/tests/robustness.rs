@@ -142,7 +142,16 @@ fn outcome(base: &Base, text: &str, misspelt: Option<&str>) -> Result<i32, TestC
                 input.location.is_some(),
                 "a load error without a location:\n{msg}\n--- input:\n{text}"
             );
-            prop_assert!(msg.starts_with(&format!("{origin}:")), "{msg}");
+            // Located in the scenario, or in the log it replays (a mutated
+            // `columns` table makes the log's header the error).
+            let log = base
+                .table
+                .get("base_motion")
+                .and_then(|b| b.get("file"))
+                .and_then(|f| f.as_str())
+                .and_then(|f| f.rsplit('/').next());
+            let in_log = log.is_some_and(|f| msg.contains(&format!("{f}:")));
+            prop_assert!(msg.starts_with(&format!("{origin}:")) || in_log, "{msg}");
             if let (Some(key), InputErrorKind::UnknownField) = (misspelt, input.kind)
                 && key.chars().count() >= 4
             {

@@ -263,6 +263,72 @@ fn every_readme_command_runs_and_every_number_is_what_it_computes() {
         ),
     );
 
+    // The real environment: PSD and replayed base motion, the structural mode and
+    // its notch, the mission, the sweep.
+    let pair = |s: &serde_json::Value, spec: &str, digits: usize| {
+        format!(
+            "{:.digits$} / {:.digits$}",
+            spec_value(s, spec, "azimuth"),
+            spec_value(s, spec, "elevation")
+        )
+    };
+    let psd = summary("vehicle-vibration-psd");
+    states(
+        &text,
+        &format!("{} mrad peak", pair(&psd, "inertial_pointing", 3)),
+    );
+    let replay = pair(&summary("replay-eq15-csv"), "inertial_pointing", 4);
+    assert_eq!(
+        replay,
+        pair(&st, "inertial_pointing", 4),
+        "replay vs eq. (15)"
+    );
+    states(
+        &text,
+        &format!("eq. (15) gives the built-in run's pointing: {replay} mrad (az / el)."),
+    );
+    let printed = |cmd: &str, claim: &str| {
+        let out = &ran
+            .get(cmd)
+            .unwrap_or_else(|| panic!("the README runs `{cmd}`"))
+            .stdout;
+        assert!(
+            out.contains(claim),
+            "`{cmd}` no longer prints {claim:?}:\n{out}"
+        );
+        states(&text, &format!("\"{claim}\""));
+    };
+    for claim in [
+        "anti-resonance 50.33 Hz, resonance 123.28 Hz",
+        "centre_hz = 123.28 (the resonance), depth_db = 37.6 (loop gain +11.6 dB there), \
+         width_hz = 49.31",
+        "inner loop gain margin +5.6 dB, phase margin 59.4 deg",
+        "cascade gain margin +6.2 dB, phase margin 48.0 deg",
+    ] {
+        printed("azel design elevation-mode", claim);
+    }
+    let notch = summary("elevation-mode-notch");
+    states(
+        &text,
+        &format!(
+            "points to {:.3} mrad in\nelevation",
+            spec_value(&notch, "inertial_pointing", "elevation")
+        ),
+    );
+    let mission = summary("slew-then-stabilize");
+    states(
+        &text,
+        &format!(
+            "precision {} mrad (spec 0.2), then pointing {} mrad (spec 0.5)",
+            pair(&mission, "slew/position_precision", 3),
+            pair(&mission, "stabilize/inertial_pointing", 3)
+        ),
+    );
+    printed(
+        "azel sweep fig10-inertial-static --loop stabilization --axis elevation --out sweep",
+        "26 of 26 points with coherence >= 0.95",
+    );
+
     // The robustness campaign: its table and the numbers of the text around it.
     let campaign = json(&dir.path().join("results/paper-robustness/summary.json"));
     for claim in campaign_claims(&campaign) {
