@@ -431,7 +431,7 @@ impl PlantModel {
             }
             t
         });
-        let load = [0, 1].map(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]));
+        let load = self.load_torques_nm(y, drive, base);
         let net = rb.net_torque_nm(load);
         let mut dy = [0.0; N];
         for i in 0..2 {
