@@ -78,6 +78,34 @@ pub(crate) struct Law {
     pub(crate) update_ref: DVector<f64>,
 }
 
+/// The cascade's sampled law (forward-Euler PIs, sample time `t`) over the state
+/// `[v, g, gdot, (other plant states), x_i, x_o]` with `plant_states` plant
+/// states first: `w = K_po (r - g) + K_io x_o`, `e_i = w - v`,
+/// `u = K_pi e_i + K_ii x_i`, `x_i += t e_i`, `x_o += t (r - g)`.
+pub(crate) fn cascade_law(
+    [inner_kp, inner_ki]: [f64; 2],
+    [outer_kp, outer_ki]: [f64; 2],
+    t: f64,
+    plant_states: usize,
+) -> Law {
+    let n = plant_states + 2;
+    let mut e_i = RowDVector::zeros(n);
+    e_i[0] = -1.0;
+    e_i[1] = -outer_kp;
+    e_i[n - 1] = outer_ki;
+    let mut u_row = &e_i * inner_kp;
+    u_row[n - 2] += inner_ki;
+    let mut update = DMatrix::zeros(2, n);
+    update.row_mut(0).copy_from(&(&e_i * t));
+    update[(1, 1)] = -t;
+    Law {
+        u_row,
+        u_ref: inner_kp * outer_kp,
+        update,
+        update_ref: DVector::from_vec(vec![t * outer_kp, t]),
+    }
+}
+
 /// Closes `law` around the plant `x' = A x + B u` held with `timing`.
 pub(crate) fn close(
     a: DMatrix<f64>,
@@ -274,19 +302,7 @@ pub fn cascade_on(
 ) -> Result<SampledClosedLoop, DesignError> {
     let t = timing.sample_time_s;
     let (a, b) = rate_and_gyro(a, b, gyro);
-    // Over [v, g, gdot, x_i, x_o]: w = K_po (r - g) + K_io x_o; e_i = w - v.
-    let e_i = RowDVector::from_vec(vec![-1.0, -outer_kp, 0.0, 0.0, outer_ki]);
-    let mut u_row = &e_i * inner_kp;
-    u_row[3] += inner_ki;
-    let mut update = DMatrix::zeros(2, 5);
-    update.row_mut(0).copy_from(&(&e_i * t));
-    update[(1, 1)] = -t;
-    let law = Law {
-        u_row,
-        u_ref: inner_kp * outer_kp,
-        update,
-        update_ref: DVector::from_vec(vec![t * outer_kp, t]),
-    };
+    let law = cascade_law([inner_kp, inner_ki], [outer_kp, outer_ki], t, 3);
     close(
         a,
         b,

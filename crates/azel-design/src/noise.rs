@@ -35,7 +35,7 @@ use azel_plant::sensors::GyroParams;
 use nalgebra::{DMatrix, DVector, RowDVector};
 
 use crate::error::DesignError;
-use crate::loops::{Law, SampledClosedLoop, close, rate_and_gyro};
+use crate::loops::{SampledClosedLoop, cascade_law, close, rate_and_gyro};
 use crate::tf::{Timing, resolvent};
 
 /// An additive error on the sampled gyro reading, rad/s, per control sample.
@@ -85,19 +85,8 @@ pub fn cascade_pointing(
     pa[(3, 0)] = 1.0;
     let mut pb = DVector::zeros(4);
     pb.rows_mut(0, 3).copy_from(&b3);
-    // Over [v, g, gdot, phi, x_i, x_o]: w = K_po (r - g) + K_io x_o; e_i = w - v.
-    let e_i = RowDVector::from_vec(vec![-1.0, -outer_kp, 0.0, 0.0, 0.0, outer_ki]);
-    let mut u_row = &e_i * inner_kp;
-    u_row[4] += inner_ki;
-    let mut update = DMatrix::zeros(2, 6);
-    update.row_mut(0).copy_from(&(&e_i * t));
-    update[(1, 1)] = -t;
-    let law = Law {
-        u_row,
-        u_ref: inner_kp * outer_kp,
-        update,
-        update_ref: DVector::from_vec(vec![t * outer_kp, t]),
-    };
+    // Over [v, g, gdot, phi, x_i, x_o].
+    let law = cascade_law([inner_kp, inner_ki], [outer_kp, outer_ki], t, 4);
     close(
         pa,
         pb,

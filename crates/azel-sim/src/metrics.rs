@@ -360,7 +360,8 @@ pub fn closed_loop(
     psds
 }
 
-fn verdict(name: &str, axis: &str, value: f64, limit: f64) -> SpecVerdict {
+/// A spec verdict in mrad: passes when `value` is finite and at most `limit`.
+pub(crate) fn verdict(name: &str, axis: &str, value: f64, limit: f64) -> SpecVerdict {
     SpecVerdict {
         name: name.into(),
         axis: axis.into(),

@@ -181,13 +181,4 @@ pub fn evaluate(
     (out, all)
 }
 
-fn verdict(name: &str, axis: &str, value: f64, limit: f64) -> SpecVerdict {
-    SpecVerdict {
-        name: name.into(),
-        axis: axis.into(),
-        value,
-        limit,
-        unit: "mrad".into(),
-        pass: value.is_finite() && value <= limit,
-    }
-}
+use crate::metrics::verdict;
