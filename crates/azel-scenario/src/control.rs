@@ -36,9 +36,15 @@
 //! centre_hz = 45.0                        # notch | low-pass | lead-lag
 //! depth_db = 20.0                         #   (azel_control::filter)
 //! width_hz = 30.0
+//!
+//! [control.travel.elevation]     # soft travel limit (azel_control::travel), per axis
+//! min_rad = -0.3                 #   the travel's ends (encoder angle)
+//! max_rad = 1.2
+//! margin_rad = 0.05              #   kept from each end: soft band [min + margin, max - margin]
+//! return_gain_per_s = 10.0       #   optional (default 10 /s): inertial-mode pull-back rate per rad
 //! ```
 
-use azel_control::{FilterChainConfig, FilterKind, PlatformConfig, PlatformFilters};
+use azel_control::{FilterChainConfig, FilterKind, PlatformConfig, PlatformFilters, TravelLimit};
 use serde::{Deserialize, Serialize};
 
 pub use azel_sim::setup::{
@@ -103,6 +109,75 @@ pub struct ControlConfig {
     /// Notch, low-pass and lead-lag filters per axis (with either design choice).
     #[serde(default, skip_serializing_if = "FilterSettings::is_empty")]
     pub filters: FilterSettings,
+    /// Soft travel limits per axis (`[control.travel.AXIS]`), with either design
+    /// choice and in every segment of a mission.
+    #[serde(default, skip_serializing_if = "TravelSettings::is_empty")]
+    pub travel: TravelSettings,
+}
+
+/// `[control.travel]`: the soft travel limit of each axis (absent: unlimited).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct TravelSettings {
+    /// Azimuth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub azimuth: Option<AxisTravel>,
+    /// Elevation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elevation: Option<AxisTravel>,
+}
+
+/// The default inertial-mode return gain, 1/s: an axis 0.01 rad past its soft
+/// band is drawn back at 0.1 rad/s, a rate-loop setpoint far below the
+/// cascade's bandwidth (tens of Hz), so the pull-back is a slow, smooth return.
+pub const DEFAULT_RETURN_GAIN_PER_S: f64 = 10.0;
+
+fn default_return_gain() -> f64 {
+    DEFAULT_RETURN_GAIN_PER_S
+}
+
+/// One axis's soft travel limit (`azel_control::TravelLimit`): the travel
+/// `[min_rad, max_rad]` (encoder angle, rad), the margin kept from each end and
+/// the inertial-mode return gain (default [`DEFAULT_RETURN_GAIN_PER_S`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisTravel {
+    /// Lower end of the travel, rad.
+    pub min_rad: f64,
+    /// Upper end of the travel, rad (`> min_rad + 2 margin_rad`).
+    pub max_rad: f64,
+    /// Distance kept from each end, rad (`>= 0`).
+    pub margin_rad: f64,
+    /// Inertial mode: return rate per radian of overrun, 1/s (`> 0`).
+    #[serde(default = "default_return_gain")]
+    pub return_gain_per_s: f64,
+}
+
+impl AxisTravel {
+    /// The controller's limit.
+    pub fn to_limit(&self) -> TravelLimit<f64> {
+        TravelLimit {
+            min_rad: self.min_rad,
+            max_rad: self.max_rad,
+            margin_rad: self.margin_rad,
+            return_gain_per_s: self.return_gain_per_s,
+        }
+    }
+}
+
+impl TravelSettings {
+    /// Whether neither axis is limited.
+    pub fn is_empty(&self) -> bool {
+        self.azimuth.is_none() && self.elevation.is_none()
+    }
+
+    /// The controller's limits `[azimuth, elevation]`.
+    pub fn to_limits(&self) -> [Option<TravelLimit<f64>>; 2] {
+        [
+            self.azimuth.map(|a| a.to_limit()),
+            self.elevation.map(|a| a.to_limit()),
+        ]
+    }
 }
 
 /// `[control.filters]`: the filters of each axis.

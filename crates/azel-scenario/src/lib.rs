@@ -24,7 +24,10 @@ pub mod sweep;
 pub mod validate;
 
 pub use builtin::{BuiltinScenario, builtin, builtins};
-pub use control::{ControlConfig, ControlMode, DesignChoice, InertialLawChoice, SpecLimits};
+pub use control::{
+    AxisTravel, ControlConfig, ControlMode, DesignChoice, InertialLawChoice, SpecLimits,
+    TravelSettings,
+};
 pub use error::{InputError, InputErrorKind, Location, ScenarioError};
 pub use load::{defaults_table, load_file, load_str, load_str_in};
 pub use resolve::{Resolved, Warning, resolve, resolve_with_design, simulate};

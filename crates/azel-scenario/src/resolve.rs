@@ -211,6 +211,7 @@ pub fn resolve_with_design(
         inertial: control.inertial.clone(),
         specs: control.specs,
         segments: named_segments(&control.segments),
+        travel: control.travel.to_limits(),
     })));
     Ok(Resolved {
         scenario: scenario.clone(),

@@ -29,7 +29,8 @@
 use azel_control::{ConfigError, InertialLaw, PlatformController};
 use azel_plant::ParamError;
 use azel_plant::check::{
-    MAX_ANGLE_RAD, MAX_COMMAND_V, MAX_RATE_RAD_S, in_range, magnitude_at_most, positive,
+    MAX_ANGLE_RAD, MAX_COMMAND_V, MAX_FREQUENCY_HZ, MAX_RATE_RAD_S, in_range, magnitude_at_most,
+    positive,
 };
 
 use super::control::{ControlConfig, DesignChoice, InertialLawChoice};
@@ -288,6 +289,7 @@ impl Scenario {
             });
         }
         self.validate_filters(c)?;
+        self.validate_travel(c)?;
         match (c.design, &c.gains) {
             (DesignChoice::Paper, Some(_)) => Err(FieldError::new(
                 "control.gains",
@@ -458,6 +460,73 @@ impl Scenario {
                         ));
                     }
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// `[control.travel]`: each limit as the controller checks it (finite ends
+    /// within [`MAX_ANGLE_RAD`], a non-negative margin leaving a non-empty soft
+    /// band, a positive return gain), and inside the elevation end stops when
+    /// the plant has them (a soft band reaching past a stop would let the loop
+    /// drive the axis into it).
+    fn validate_travel(&self, c: &ControlConfig) -> Result<(), FieldError> {
+        let t = &c.travel;
+        for (axis, a) in [("azimuth", t.azimuth), ("elevation", t.elevation)] {
+            let Some(a) = a else { continue };
+            let at = |f: &str| format!("control.travel.{axis}.{f}");
+            magnitude_at_most(&at("min_rad"), a.min_rad, MAX_ANGLE_RAD, "rad")?;
+            magnitude_at_most(&at("max_rad"), a.max_rad, MAX_ANGLE_RAD, "rad")?;
+            if !(a.margin_rad.is_finite() && a.margin_rad >= 0.0) {
+                return Err(FieldError::new(
+                    at("margin_rad"),
+                    a.margin_rad,
+                    "a finite margin >= 0 rad",
+                ));
+            }
+            positive(&at("return_gain_per_s"), a.return_gain_per_s)?;
+            magnitude_at_most(
+                &at("return_gain_per_s"),
+                a.return_gain_per_s,
+                MAX_FREQUENCY_HZ,
+                "1/s",
+            )?;
+            let (lo, hi) = a.to_limit().band();
+            if hi <= lo {
+                return Err(FieldError::new(
+                    at("max_rad"),
+                    a.max_rad,
+                    format!(
+                        "greater than min_rad + 2 margin_rad = {} rad (a non-empty soft band)",
+                        a.min_rad + 2.0 * a.margin_rad
+                    ),
+                ));
+            }
+            let stops = if axis == "elevation" {
+                self.plant.elevation.disturbance.end_stops
+            } else {
+                self.plant.azimuth.disturbance.end_stops
+            };
+            if let Some(e) = stops
+                && (lo < e.lower_rad || hi > e.upper_rad)
+            {
+                return Err(FieldError::new(
+                    at(if lo < e.lower_rad {
+                        "min_rad"
+                    } else {
+                        "max_rad"
+                    }),
+                    if lo < e.lower_rad {
+                        a.min_rad
+                    } else {
+                        a.max_rad
+                    },
+                    format!(
+                        "a soft band [{lo}, {hi}] rad inside the end stops \
+                         plant.{axis}.disturbance.end_stops [{}, {}] rad",
+                        e.lower_rad, e.upper_rad
+                    ),
+                ));
             }
         }
         Ok(())

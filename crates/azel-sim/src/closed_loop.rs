@@ -28,23 +28,34 @@ impl ClosedLoop {
     /// The controller of a closed-loop spec, its configuration checked by
     /// `azel-control` (an invalid gain is named as `control.gains.GROUP[AXIS].NAME`).
     pub fn new(spec: &ClosedLoopSpec) -> Result<Self, SimError> {
-        let controller = PlatformController::new(spec.config).map_err(|e| {
-            // The controller's own error locates the parameter as group[axis].name.
-            let mut field = String::from("control.gains.");
-            if !e.group.is_empty() {
-                field.push_str(e.group);
-                if let Some(axis) = e.axis {
-                    field.push_str(&format!("[{axis}]"));
+        let controller = PlatformController::new(spec.config)
+            .and_then(|c| c.with_travel_limits(spec.travel))
+            .map_err(|e| {
+                // The controller's own error locates the parameter as group[axis].name;
+                // a travel limit's as control.travel.AXIS.name (the scenario's table).
+                let mut field = String::from("control.");
+                if e.group == "travel" {
+                    field.push_str("travel.");
+                    let axis = e.axis.and_then(|a| azel_plant::AXIS_NAMES.get(a));
+                    field.push_str(axis.copied().unwrap_or("(axis)"));
+                    field.push('.');
+                } else {
+                    field.push_str("gains.");
+                    if !e.group.is_empty() {
+                        field.push_str(e.group);
+                        if let Some(axis) = e.axis {
+                            field.push_str(&format!("[{axis}]"));
+                        }
+                        field.push('.');
+                    }
                 }
-                field.push('.');
-            }
-            field.push_str(e.parameter);
-            SimError::Invalid {
-                field,
-                value: "(as given)".into(),
-                allowed: e.allowed.into(),
-            }
-        })?;
+                field.push_str(e.parameter);
+                SimError::Invalid {
+                    field,
+                    value: "(as given)".into(),
+                    allowed: e.allowed.into(),
+                }
+            })?;
         Ok(ClosedLoop {
             controller,
             mode: spec.mode,

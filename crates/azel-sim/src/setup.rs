@@ -5,7 +5,7 @@
 //! from a scenario file (designing the gains when asked to); a Rust user may build
 //! one directly.
 
-use azel_control::PlatformConfig;
+use azel_control::{PlatformConfig, TravelLimit};
 use azel_plant::check::{MAX_FREQUENCY_HZ, MAX_TIME_S, finite, in_range, magnitude_at_most};
 use azel_plant::{BaseMotion, ParamError, PlatformParams, SensorParams};
 use serde::{Deserialize, Serialize};
@@ -59,6 +59,11 @@ pub struct ClosedLoopSpec {
     /// the first starting at 0, each holding until the next one's start, and `mode`,
     /// `position` and `inertial` unused.
     pub segments: Vec<Segment>,
+    /// Soft travel limits per axis (`[azimuth, elevation]`, `None`: unlimited),
+    /// as `azel_control::PlatformController::with_travel_limits` takes them:
+    /// position setpoints clamped into the soft band, inertial-rate setpoints
+    /// clamped so an axis past it is drawn back (`azel_control::travel`).
+    pub travel: [Option<TravelLimit<f64>>; 2],
 }
 
 impl ClosedLoopSpec {

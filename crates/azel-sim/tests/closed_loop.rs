@@ -94,6 +94,7 @@ fn pd_step(r: f64, rate_hz: f64) -> (Vec<(f64, f64)>, f64, f64) {
         specs: Default::default(),
         segments: Vec::new(),
         filters: Default::default(),
+        travel: Default::default(),
     };
     control.position.azimuth = Profile::Constant { value: r };
     let mut s = scenario(plant, 0.5, rate_hz);
