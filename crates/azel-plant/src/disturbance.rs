@@ -46,6 +46,19 @@
 //! `tau = offset + A sin(2 pi f t + phase)`, N m (e.g. a wind load, a bearing's
 //! once-per-revolution torque).
 //!
+//! # Torque table
+//!
+//! `tau = T(x)`, N m, linearly interpolated in a table of `[x, tau]` points
+//! (at least 2, at most [`MAX_TABLE_POINTS`], `x` strictly increasing, the end
+//! values held outside), where the argument `x` is either the time `t` (s: a
+//! measured or specified disturbance history, e.g. a gust or a shock profile)
+//! or the axis's angle `q` (rad: a position-dependent torque, e.g. a measured
+//! cable or slip-ring torque map, a non-linear spring). The table is stored
+//! inline at a fixed capacity so `PlatformParams` stays `Copy` and the engine
+//! needs no separate place for it: a table is a handful of breakpoints, a long
+//! recording is a base-motion log's business. An angle table is conservative
+//! (`V = -int tau dq`) but is not part of [`potential_energy_j`].
+//!
 //! # End stops
 //!
 //! Past an end `q_end` of the travel the axis meets a stiff, damped contact,
@@ -90,6 +103,8 @@ pub const MAX_END_STOP_STIFFNESS: f64 = 1.0e9;
 pub const END_STOP_MAX_W_STEP: f64 = 0.5;
 /// The largest extra torque amplitude and offset, N m.
 pub const MAX_TORQUE_NM: f64 = 1.0e6;
+/// The most points a [`TorqueTable`] holds.
+pub const MAX_TABLE_POINTS: usize = 64;
 
 /// The disturbances of one axis (`[plant.AXIS.disturbance]`); all optional.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -107,6 +122,160 @@ pub struct AxisDisturbance {
     /// Hard end stops (usually the elevation axis's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub end_stops: Option<EndStops>,
+    /// A torque interpolated in a table of time or angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torque_table: Option<TorqueTable>,
+}
+
+/// What a [`TorqueTable`]'s first column is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TableArgument {
+    /// The time since the run's start, s.
+    #[default]
+    Time,
+    /// The axis's angle (relative to the base; the load's on a two-mass axis), rad.
+    Angle,
+}
+
+/// `tau = T(x)`: a torque linearly interpolated in `[x, tau_nm]` points, the
+/// end values held outside the table (module doc, "Torque table").
+///
+/// ```toml
+/// [plant.elevation.disturbance.torque_table]
+/// argument = "time"                           # time (s) | angle (rad)
+/// points = [[0.0, 0.0], [0.5, 1.5], [2.0, 1.5]]   # [x, N m], x increasing
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "TorqueTableFile", into = "TorqueTableFile")]
+pub struct TorqueTable {
+    argument: TableArgument,
+    len: usize,
+    points: [[f64; 2]; MAX_TABLE_POINTS],
+}
+
+/// A [`TorqueTable`] as a file writes it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TorqueTableFile {
+    #[serde(default)]
+    argument: TableArgument,
+    points: Vec<[f64; 2]>,
+}
+
+impl TryFrom<TorqueTableFile> for TorqueTable {
+    type Error = String;
+    fn try_from(f: TorqueTableFile) -> Result<Self, String> {
+        TorqueTable::new(f.argument, &f.points).ok_or_else(|| {
+            format!(
+                "torque_table.points has {} points: at most {MAX_TABLE_POINTS} (a table of \
+                 breakpoints; a long recording belongs in a base-motion log)",
+                f.points.len()
+            )
+        })
+    }
+}
+
+impl From<TorqueTable> for TorqueTableFile {
+    fn from(t: TorqueTable) -> Self {
+        TorqueTableFile {
+            argument: t.argument,
+            points: t.points().to_vec(),
+        }
+    }
+}
+
+impl TorqueTable {
+    /// A table of `points` (`[x, tau_nm]`), `None` past [`MAX_TABLE_POINTS`];
+    /// [`AxisDisturbance::validate`] checks the points themselves.
+    pub fn new(argument: TableArgument, points: &[[f64; 2]]) -> Option<Self> {
+        if points.len() > MAX_TABLE_POINTS {
+            return None;
+        }
+        let mut p = [[0.0; 2]; MAX_TABLE_POINTS];
+        p[..points.len()].copy_from_slice(points);
+        Some(TorqueTable {
+            argument,
+            len: points.len(),
+            points: p,
+        })
+    }
+
+    /// What the first column is.
+    pub fn argument(&self) -> TableArgument {
+        self.argument
+    }
+
+    /// The points `[x, tau_nm]`.
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.points[..self.len]
+    }
+
+    /// `T(x)`, N m: linear between the points around `x` (found by bisection), the
+    /// first or last value outside them; 0 for an empty table. Allocates nothing.
+    #[inline]
+    pub fn torque_nm(&self, x: f64) -> f64 {
+        let p = self.points();
+        let (Some(first), Some(last)) = (p.first(), p.last()) else {
+            return 0.0;
+        };
+        let i = p.partition_point(|r| r[0] <= x);
+        if i == 0 {
+            return first[1];
+        }
+        if i >= p.len() {
+            return last[1];
+        }
+        let (a, b) = (p[i - 1], p[i]);
+        a[1] + (b[1] - a[1]) * ((x - a[0]) / (b[0] - a[0]))
+    }
+
+    /// Checks the points: at least 2, every value finite (torques within
+    /// [`MAX_TORQUE_NM`], angles within `MAX_ANGLE_RAD`), `x` strictly increasing.
+    ///
+    /// # Errors
+    /// [`ParamError`] naming `torque_table.points[i][j]`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let p = self.points();
+        if p.len() < 2 {
+            return Err(ParamError::new(
+                "torque_table.points",
+                p.len() as f64,
+                "a table of at least 2 points [x, N m] (the value is the count)",
+            ));
+        }
+        let (bound, unit) = match self.argument {
+            TableArgument::Time => (crate::check::MAX_TIME_S, "s"),
+            TableArgument::Angle => (crate::check::MAX_ANGLE_RAD, "rad"),
+        };
+        for (i, r) in p.iter().enumerate() {
+            in_range(
+                &format!("torque_table.points[{i}][0]"),
+                r[0],
+                -bound,
+                bound,
+                unit,
+            )?;
+            in_range(
+                &format!("torque_table.points[{i}][1]"),
+                r[1],
+                -MAX_TORQUE_NM,
+                MAX_TORQUE_NM,
+                "N m",
+            )?;
+            if i > 0 && r[0] <= p[i - 1][0] {
+                return Err(ParamError::new(
+                    format!("torque_table.points[{i}][0]"),
+                    r[0],
+                    format!(
+                        "greater than the previous point's {} (strictly increasing)",
+                        p[i - 1][0]
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Hard end stops: a stiff, damped contact (Kelvin-Voigt) past each end of the
@@ -277,6 +446,9 @@ impl AxisDisturbance {
             )?;
             finite("torque.phase_rad", t.phase_rad)?;
         }
+        if let Some(t) = &self.torque_table {
+            t.validate()?;
+        }
         Ok(())
     }
 }
@@ -355,6 +527,12 @@ pub fn torques_nm(
         if let Some(t) = &d.torque {
             let w = core::f64::consts::TAU * t.frequency_hz;
             tau[i] += t.offset_nm + t.amplitude_nm * (w * base.t_s + t.phase_rad).sin();
+        }
+        if let Some(t) = &d.torque_table {
+            tau[i] += t.torque_nm(match t.argument {
+                TableArgument::Time => base.t_s,
+                TableArgument::Angle => q_rad[i],
+            });
         }
     }
     tau
@@ -498,6 +676,67 @@ mod tests {
                 .unwrap_err()
                 .field,
             "imbalance.offset_m[1]"
+        );
+    }
+
+    fn table(points: &[[f64; 2]]) -> TorqueTable {
+        TorqueTable::new(TableArgument::Time, points).unwrap()
+    }
+
+    #[test]
+    fn the_table_interpolates_linearly_and_holds_its_ends() {
+        let t = table(&[[0.0, 1.0], [2.0, 5.0], [3.0, -1.0]]);
+        assert!(t.validate().is_ok());
+        // By hand: halfway between (0, 1) and (2, 5) is 3; a quarter of the way
+        // from (2, 5) to (3, -1) is 5 - 6/4 = 3.5; at a breakpoint, its value.
+        assert_eq!(t.torque_nm(1.0), 3.0);
+        assert_eq!(t.torque_nm(2.25), 3.5);
+        assert_eq!(t.torque_nm(2.0), 5.0);
+        assert_eq!(t.torque_nm(-7.0), 1.0);
+        assert_eq!(t.torque_nm(9.0), -1.0);
+        // In the axis torques: time for a time table, the axis angle for an angle table.
+        let at = |arg: TableArgument| {
+            let d = AxisDisturbance {
+                torque_table: TorqueTable::new(arg, &[[0.0, 0.0], [1.0, 10.0]]),
+                ..Default::default()
+            };
+            let base = BaseState {
+                t_s: 0.25,
+                ..BaseState::default()
+            };
+            torques_nm(
+                [&AxisDisturbance::default(), &d],
+                [0.0, 0.5],
+                [0.0; 2],
+                &base,
+            )
+        };
+        assert_eq!(at(TableArgument::Time), [0.0, 2.5]);
+        assert_eq!(at(TableArgument::Angle), [0.0, 5.0]);
+    }
+
+    #[test]
+    fn bad_tables_are_named() {
+        let field = |p: &[[f64; 2]]| table(p).validate().unwrap_err().field;
+        assert_eq!(field(&[[0.0, 1.0]]), "torque_table.points");
+        assert_eq!(
+            field(&[[0.0, 1.0], [0.0, 2.0]]),
+            "torque_table.points[1][0]"
+        );
+        assert_eq!(
+            field(&[[1.0, 1.0], [0.5, 2.0]]),
+            "torque_table.points[1][0]"
+        );
+        assert_eq!(
+            field(&[[0.0, 1.0], [1.0, f64::NAN]]),
+            "torque_table.points[1][1]"
+        );
+        assert_eq!(
+            field(&[[f64::INFINITY, 1.0], [1.0, 0.0]]),
+            "torque_table.points[0][0]"
+        );
+        assert!(
+            TorqueTable::new(TableArgument::Angle, &[[0.0; 2]; MAX_TABLE_POINTS + 1]).is_none()
         );
     }
 }

@@ -64,3 +64,37 @@ fn bad_disturbances_are_located() {
     let e = err("[plant.elevation.disturbance.cabel]\nstiffness_nm_per_rad = 1.0\n");
     assert!(e.contains("did you mean `cable`?"), "{e}");
 }
+
+#[test]
+fn torque_tables_load_round_trip_and_are_located() {
+    let text = format!(
+        "{HEAD}[plant.elevation.disturbance.torque_table]\nargument = \"angle\"\n\
+         points = [[-0.5, 1.0], [0.5, -1.0]]\n"
+    );
+    let s = load_str(&text, "d.toml").expect("loads");
+    let t = s.plant.elevation.disturbance.torque_table.unwrap();
+    assert_eq!(t.points(), &[[-0.5, 1.0], [0.5, -1.0]]);
+    assert_eq!(t.argument(), azel_plant::disturbance::TableArgument::Angle);
+    let again = load_str(&s.to_toml().unwrap(), "again.toml").unwrap();
+    assert_eq!(again, s);
+    let e = err("[plant.elevation.disturbance.torque_table]\npoints = [[0.0, 1.0], [0.0, 2.0]]\n");
+    assert!(
+        e.contains("plant.elevation.disturbance.torque_table.points[1][0] = 0"),
+        "{e}"
+    );
+    assert!(e.contains("strictly increasing"), "{e}");
+    let e = err("[plant.elevation.disturbance.torque_table]\npoints = [[0.0, 1.0]]\n");
+    assert!(e.contains("torque_table.points"), "{e}");
+    assert!(e.contains("at least 2 points"), "{e}");
+    let e = err(
+        "[plant.azimuth.disturbance.torque_table]\nargument = \"speed\"\npoints = [[0.0, 1.0], [1.0, 2.0]]\n",
+    );
+    assert!(e.contains("argument"), "{e}");
+    let many: Vec<String> = (0..70).map(|i| format!("[{i}.0, 0.0]")).collect();
+    let e = err(&format!(
+        "[plant.azimuth.disturbance.torque_table]\npoints = [{}]\n",
+        many.join(", ")
+    ));
+    assert!(e.contains("at most 64"), "{e}");
+    assert!(e.starts_with("d.toml:"), "{e}");
+}

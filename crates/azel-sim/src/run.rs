@@ -69,8 +69,10 @@ pub struct RunOutput {
     pub pointing_psd: Option<[crate::psd::Psd; 2]>,
 }
 
-/// Trace columns, SI units in the names.
-pub const TRACE_COLUMNS: [&str; 21] = [
+/// Trace columns, SI units in the names; `segment` is the index (from 0) of the
+/// mission segment active at the row's sample (`summary.segments[i]`; 0 for a
+/// run without a mission).
+pub const TRACE_COLUMNS: [&str; 22] = [
     "t_s",
     "az_ref",
     "el_ref",
@@ -92,6 +94,7 @@ pub const TRACE_COLUMNS: [&str; 21] = [
     "el_bristle_rad",
     "az_stuck",
     "el_stuck",
+    "segment",
 ];
 
 /// Builds the integrator for a run's plant at `t = 0`.
@@ -255,7 +258,16 @@ pub fn simulate_observed(
         series.record(t_read, &it);
         command = realize_command(spec, source.command(t, &meas));
         if k % decimation == 0 {
-            record(&mut trace, t_read, &it, &meas, command, source.setpoint(t));
+            let segment = segment_of(closed, t);
+            record(
+                &mut trace,
+                t_read,
+                &it,
+                &meas,
+                command,
+                source.setpoint(t),
+                segment,
+            );
         }
         if k % PROGRESS_STRIDE == 0 {
             progress(k, samples);
@@ -296,6 +308,7 @@ pub fn simulate_observed(
         &meas,
         command,
         source.setpoint(t_end),
+        segment_of(closed, t_end),
     );
     let numerics = it.stats();
     let mut metrics = stats.metrics(&trace, period);
@@ -465,6 +478,15 @@ pub fn simulate(spec: &RunSpec) -> Result<RunOutput, SimError> {
 
 /// Appends the current state as one trace row at the sample instant `t_s`
 /// (friction from the torque acting then: the current loop's, of the held command).
+/// The trace's `segment` value at the controller's time `t_s`: the active
+/// mission segment's index, 0 without a mission.
+#[inline]
+fn segment_of(closed: Option<&crate::setup::ClosedLoopSpec>, t_s: f64) -> f64 {
+    closed
+        .and_then(|c| c.segment_at(t_s))
+        .map_or(0.0, |i| i as f64)
+}
+
 fn record(
     trace: &mut Trace,
     t_s: f64,
@@ -472,6 +494,7 @@ fn record(
     meas: &Measurements,
     command: [f64; 2],
     reference: [f64; 2],
+    segment: f64,
 ) {
     let y = it.state();
     let model = it.model();
@@ -508,5 +531,6 @@ fn record(
         z(1),
         stuck(0),
         stuck(1),
+        segment,
     ]);
 }

@@ -13,6 +13,11 @@
 //!   `e = exp(-zeta pi / sqrt(1 - zeta^2))`, after penetrating
 //!   `(v0 / w_d) exp(-zeta w_n t*) sin(w_d t*)`, `t* = atan2(sqrt(1 - zeta^2), zeta) / w_d`
 //!   (to the accuracy an unlocated contact onset allows: see the test).
+//! - Torque table of time: a frictionless axis at rest driven by the ramp-then-hold
+//!   `tau = 2 t` (t < 0.5 s), `1 N m` after, has `J q = t^3 / 3` up to 0.5 s, then
+//!   `q = q_h + v_h (t - 0.5) + (t - 0.5)^2 / (2 J)` (`J q_h = 1/24`, `J v_h = 1/4`).
+//! - Torque table of angle: the two points `[-1, k], [1, -k]` are the spring
+//!   `tau = -k q`, so the axis rings at `w_n = sqrt(k/J)` without decay.
 //! - Energy: without friction, damping or drive, eq. (2) with the imbalance and the
 //!   cable springs is conservative (the torques are `-dV/dq` of
 //!   `V = m f_body . r + k (q - q_0)^2 / 2`), so `T + V` is constant.
@@ -20,7 +25,8 @@
 mod common;
 
 use azel_plant::disturbance::{
-    AxisDisturbance, Cable, EndStops, Imbalance, STANDARD_GRAVITY_M_S2, potential_energy_j,
+    AxisDisturbance, Cable, EndStops, Imbalance, STANDARD_GRAVITY_M_S2, TableArgument, TorqueTable,
+    potential_energy_j,
 };
 use azel_plant::dynamics::kinetic_energy_j;
 use azel_plant::{BaseMotion, FrictionModel, PlatformParams};
@@ -255,5 +261,70 @@ fn end_stop_contact_matches_the_damped_half_oscillation() {
     assert!(
         errors[3].0.abs() < 0.01 && errors[3].1.abs() < 0.01,
         "fine step: {errors:?}"
+    );
+}
+
+#[test]
+fn a_time_table_drives_the_axis_as_its_integral() {
+    let el = AxisDisturbance {
+        torque_table: TorqueTable::new(TableArgument::Time, &[[0.0, 0.0], [0.5, 1.0], [2.0, 1.0]]),
+        ..Default::default()
+    };
+    let p = params(AxisDisturbance::default(), el);
+    let j = p.inertia.iyy2_kg_m2;
+    let h = 1e-4;
+    let mut it = integrator_with(p, BaseMotion::None, at_rest(0.0, 0.0), h);
+    let closed_form = |t: f64| {
+        if t <= 0.5 {
+            t.powi(3) / (3.0 * j)
+        } else {
+            let d = t - 0.5;
+            1.0 / (24.0 * j) + d / (4.0 * j) + d * d / (2.0 * j)
+        }
+    };
+    for k in 0..10 {
+        it.advance([0.0, 0.0], k as f64 * 0.1, 1000).unwrap();
+        let t = (k + 1) as f64 * 0.1;
+        assert_rel(
+            &format!("q at t = {t} s, rad"),
+            it.state()[Q + 1],
+            closed_form(t),
+            1e-6,
+        );
+    }
+}
+
+#[test]
+fn an_angle_table_is_a_spring() {
+    let k = 30.0;
+    let el = AxisDisturbance {
+        torque_table: TorqueTable::new(TableArgument::Angle, &[[-1.0, k], [1.0, -k]]),
+        ..Default::default()
+    };
+    let p = params(AxisDisturbance::default(), el);
+    let wn = (k / p.inertia.iyy2_kg_m2).sqrt();
+    let h = 1e-4;
+    let q0 = 0.2;
+    let mut it = integrator_with(p, BaseMotion::None, at_rest(0.0, q0), h);
+    // Over whole periods the angle comes back to q0 (cos(w_n t)); a quarter in, 0.
+    let period = std::f64::consts::TAU / wn;
+    let steps = |t: f64| (t / h).round() as u32;
+    let quarter = steps(0.25 * period);
+    it.advance([0.0, 0.0], 0.0, quarter).unwrap();
+    let t1 = f64::from(quarter) * h;
+    assert_abs(
+        "q a quarter period in, rad",
+        it.state()[Q + 1],
+        q0 * (wn * t1).cos(),
+        1e-6,
+    );
+    let rest = steps(3.0 * period) - quarter;
+    it.advance([0.0, 0.0], t1, rest).unwrap();
+    let t2 = f64::from(quarter + rest) * h;
+    assert_abs(
+        "q after three periods, rad",
+        it.state()[Q + 1],
+        q0 * (wn * t2).cos(),
+        1e-6,
     );
 }

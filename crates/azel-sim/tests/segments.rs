@@ -44,6 +44,10 @@ fn slew_then_stabilize_switches_bumplessly_and_meets_its_segment_specs() {
     // The jump a controller started afresh at the switch would make.
     let t = out.trace.column("t_s").unwrap();
     let k = t.iter().position(|&x| x >= switch.start_s).unwrap();
+    // The trace's segment column: 0 before the switch, 1 from its first sample on.
+    let segment = out.trace.column("segment").unwrap();
+    assert!(segment[..k].iter().all(|&s| s == 0.0), "slew rows");
+    assert!(segment[k..].iter().all(|&s| s == 1.0), "stabilize rows");
     let col = |n: &str| out.trace.column(n).unwrap()[k];
     let meas = azel_control::Measurements {
         encoder_rad: [col("az_rad"), col("el_rad")],
