@@ -451,6 +451,93 @@ impl RatePlant {
     }
 }
 
+impl RatePlant {
+    /// The plant with the load's angle `q` appended (`q' = ` the load's rate):
+    /// states `[plant..., q]`; returns the matrices and the row the encoder reads,
+    /// `q`, or the motor's angle `q + delta` on a two-mass plant (order 3, twist
+    /// `delta` its third state) with `encoder_on_motor` (ignored on a rigid plant).
+    pub fn with_angle(
+        &self,
+        encoder_on_motor: bool,
+    ) -> (DMatrix<f64>, DVector<f64>, RowDVector<f64>) {
+        let n = self.order();
+        let mut a = DMatrix::zeros(n + 1, n + 1);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+        for j in 0..n {
+            a[(n, j)] = self.load[j];
+        }
+        let mut b = DVector::zeros(n + 1);
+        b.rows_mut(0, n).copy_from(&self.b);
+        let mut encoder = RowDVector::zeros(n + 1);
+        encoder[n] = 1.0;
+        if encoder_on_motor && n == 3 {
+            encoder[2] = 1.0;
+        }
+        (a, b, encoder)
+    }
+}
+
+/// The position loop (PD (5) with `ki = 0`, the fine PID (11) otherwise) around a
+/// [`RatePlant`] (rigid or two-mass) with the command filter, as `azel_control`
+/// runs it: `u = N_c(K_p (r - q_enc) + K_i x - K_d v_tach)`, `x += T (r - q_enc)`,
+/// the encoder on the side [`RatePlant::with_angle`] names, the filter on the
+/// command before the amplifier. Output: the load's angle `q`. Closed-loop states
+/// `[plant, q, u[k-1]?, x (PID), command filter]`. With a rigid plant and no
+/// filter it is [`position`].
+///
+/// # Errors
+/// As [`StateSpace::c2d_zoh_delayed`] and [`chain_coeffs`].
+pub fn position_filtered(
+    plant: &RatePlant,
+    encoder_on_motor: bool,
+    [kp, ki, kd]: [f64; 3],
+    command: &FilterChainConfig<f64>,
+    timing: Timing,
+) -> Result<SampledClosedLoop, DesignError> {
+    let t = timing.sample_time_s;
+    let cmd = chain_coeffs(command, t)?;
+    let (a, b, encoder) = plant.with_angle(encoder_on_motor);
+    let n = a.nrows();
+    let np = plant.order();
+    let has_i = ki != 0.0;
+    let m = usize::from(has_i) + 2 * cmd.len();
+    let size = n + m;
+    let on_plant = |row: &RowDVector<f64>| {
+        let mut r = RowDVector::zeros(size);
+        r.columns_mut(0, row.len()).copy_from(row);
+        Sig(r, 0.0)
+    };
+    let mut tach = RowDVector::zeros(n);
+    tach.columns_mut(0, np).copy_from(&plant.tach);
+    let e = Sig(RowDVector::zeros(size), 1.0).plus(&on_plant(&encoder).scaled(-1.0));
+    let mut u_raw = e.scaled(kp).plus(&on_plant(&tach).scaled(-kd));
+    if has_i {
+        let mut x = RowDVector::zeros(size);
+        x[n] = ki;
+        u_raw = u_raw.plus(&Sig(x, 0.0));
+    }
+    let mut rows = Vec::new();
+    if has_i {
+        rows.push(e.scaled(t));
+    }
+    let u = filter_rows(&cmd, u_raw, n + usize::from(has_i), size, &mut rows);
+    let mut update = DMatrix::zeros(m, size);
+    let mut update_ref = DVector::zeros(m);
+    for (j, r) in rows.iter().enumerate() {
+        update.row_mut(j).copy_from(&r.0);
+        update_ref[j] = r.1;
+    }
+    let law = Law {
+        u_row: u.0,
+        u_ref: u.1,
+        update,
+        update_ref,
+    };
+    let mut q = RowDVector::zeros(n);
+    q[n - 1] = 1.0;
+    close(a, b, q, timing, &law)
+}
+
 /// A linear signal of the closed loop: a row over `[x_p; x_c]` and the
 /// reference's coefficient.
 #[derive(Debug, Clone)]
@@ -691,5 +778,36 @@ mod tests {
         // Unit DC gain of a type-1 loop.
         let y = l.step_response(4000);
         assert!((y[3999] - 1.0).abs() < 1e-9, "{}", y[3999]);
+    }
+
+    /// The same closed form for the position loop around the rigid [`RatePlant`]
+    /// (states `[v, q]`, the other order): trace and determinant are invariant.
+    #[test]
+    fn position_around_the_rigid_rate_plant_is_the_pd_closed_form() {
+        let (k, t, kp, kd) = (2.0, 1e-2, 30.0, 4.0);
+        let none = FilterChainConfig::default();
+        let timing = Timing::new(t, 0.0).unwrap();
+        let rigid = RatePlant::rigid(0.0, k);
+        let l = position_filtered(&rigid, true, [kp, 0.0, kd], &none, timing).unwrap();
+        let g = [k * t * t / 2.0, k * t];
+        assert!((l.a.trace() - (2.0 - g[0] * kp - g[1] * kd)).abs() < 1e-14);
+        let want = (1.0 - g[0] * kp) * (1.0 - g[1] * kd) - (t - g[0] * kd) * (-g[1] * kp);
+        assert!((l.a.determinant() - want).abs() < 1e-13);
+        // A fine PID with friction and a fractional delay: [`position`]'s response.
+        let timing = Timing::new(1e-3, 3e-4).unwrap();
+        let (a, ki) = (0.7, 200.0);
+        let want = position(k, a, kp, ki, kd, timing)
+            .unwrap()
+            .step_response(3000);
+        let plant = RatePlant::rigid(a, k);
+        let got = position_filtered(&plant, false, [kp, ki, kd], &none, timing)
+            .unwrap()
+            .step_response(3000);
+        let worst = want
+            .iter()
+            .zip(&got)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-10, "{worst:e}");
     }
 }

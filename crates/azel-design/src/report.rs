@@ -426,28 +426,86 @@ fn eq14_loop(
     )
 }
 
-/// Position loops of one axis.
+/// The axis's dynamics beyond the rigid `K/(s(s+a))` in the position loops' sampled
+/// models: the rate plant (two-mass or rigid), whether the encoder reads the
+/// motor side, and the command filter.
+struct PositionDynamics<'a> {
+    plant: RatePlant,
+    encoder_on_motor: bool,
+    command: &'a FilterChainConfig<f64>,
+}
+
+/// Position loops of one axis: continuous on `K/(s(s+a))`; sampled on the same
+/// plant, or with `dynamics` around the axis's two-mass rate plant and through
+/// its command filter ([`loops::position_filtered`]; margins, Bode and poles).
 fn position_loops(
     pp: &paper::PositionPlant,
     g: &PositionGains<f64>,
     timing: Timing,
+    dynamics: Option<&PositionDynamics<'_>>,
 ) -> Result<[LoopAnalysis; 2], DesignError> {
     let ts = timing.sample_time_s;
     let (k, a) = (pp.k, pp.a);
     let angle = Tf::from_desc(&[k], &[1.0, a, 0.0])?;
     let rate = Tf::from_desc(&[k], &[1.0, a])?;
-    // Sampled responses from the delayed-ZOH state spaces (well conditioned at any rate).
-    let angle_d = SampledPlant::new(&angle, timing)?;
-    let rate_d = SampledPlant::new(&rate, timing)?;
-    let sampled_pid = |kp: f64, ki: f64, kd: f64| {
-        let (angle_d, rate_d) = (&angle_d, &rate_d);
-        move |w: f64| {
-            let c = loops::pi_freq_response(kp, ki, ts, w);
-            c * angle_d.freq_response(w) + kd * rate_d.freq_response(w)
+    // Sampled responses from the delayed-ZOH state spaces (well conditioned at any
+    // rate): the encoder's angle and the tachometer's rate per volt.
+    let (angle_d, rate_d, cmd) = match dynamics {
+        None => (
+            SampledPlant::new(&angle, timing)?,
+            SampledPlant::new(&rate, timing)?,
+            Vec::new(),
+        ),
+        Some(d) => {
+            let (pa, pb, enc) = d.plant.with_angle(d.encoder_on_motor);
+            let angle_ss = crate::tf::StateSpace {
+                a: pa,
+                b: pb,
+                c: enc,
+                d: 0.0,
+            };
+            (
+                SampledPlant::from_state_space(&angle_ss, timing)?,
+                SampledPlant::from_state_space(&d.plant.path(&d.plant.tach), timing)?,
+                loops::chain_coeffs(d.command, ts)?,
+            )
         }
     };
-    let radius = |kp: f64, ki: f64, kd: f64| {
-        loops::position(k, a, kp, ki, kd, timing).map(|l| l.pole_radius())
+    let sampled_pid = |kp: f64, ki: f64, kd: f64| {
+        let (angle_d, rate_d, cmd) = (&angle_d, &rate_d, &cmd);
+        move |w: f64| {
+            let c = loops::pi_freq_response(kp, ki, ts, w);
+            loops::chain_freq_response(cmd, ts, w)
+                * (c * angle_d.freq_response(w) + kd * rate_d.freq_response(w))
+        }
+    };
+    let radius = |kp: f64, ki: f64, kd: f64| match dynamics {
+        None => loops::position(k, a, kp, ki, kd, timing).map(|l| l.pole_radius()),
+        Some(d) => loops::position_filtered(
+            &d.plant,
+            d.encoder_on_motor,
+            [kp, ki, kd],
+            d.command,
+            timing,
+        )
+        .map(|l| l.pole_radius()),
+    };
+    let notes = match dynamics {
+        None => vec![],
+        Some(d) => vec![format!(
+            "sampled model around the axis's {} rate plant, encoder on the {}, {} command filter(s); the continuous model is the rigid K/(s(s+a)) without filters",
+            if d.plant.order() > 1 {
+                "two-mass"
+            } else {
+                "rigid"
+            },
+            if d.encoder_on_motor && d.plant.order() > 1 {
+                "motor"
+            } else {
+                "load"
+            },
+            cmd.len()
+        )],
     };
     // PD
     let (kp, kd) = (g.kp_v_per_rad, g.kd_v_s_per_rad);
@@ -461,7 +519,7 @@ fn position_loops(
         radius(kp, 0.0, kd)?,
         None,
         None,
-        vec![],
+        notes.clone(),
     )?;
     // Fine PID
     let (kp, ki, kd) = (
@@ -489,7 +547,7 @@ fn position_loops(
         radius(kp, ki, kd)?,
         Some(region),
         Some(region_s),
-        vec![],
+        notes,
     )?;
     Ok([pd, fine])
 }
@@ -993,7 +1051,27 @@ pub fn axis_report_with(
     let fv = axis.friction.viscous_min();
     let pp = paper::position_plant(r, kt, j_max_kg_m2, fv)?;
     let vp = paper::velocity_plant(r, kt, j_max_kg_m2, fv)?;
-    let mut loops: Vec<LoopAnalysis> = position_loops(&pp, position, timing)?.into();
+    let position_dynamics = match &axis.resonance {
+        None if dynamics.command.is_empty() => None,
+        None => Some(PositionDynamics {
+            plant: RatePlant::rigid(pp.a, pp.k),
+            encoder_on_motor: false,
+            command: dynamics.command,
+        }),
+        Some(res) => Some(PositionDynamics {
+            plant: RatePlant::two_mass(
+                axis.drive.axis_torque_per_volt(),
+                [res.motor_inertia_kg_m2, dynamics.load_inertia_kg_m2],
+                fv,
+                [res.stiffness_nm_per_rad, res.damping_nm_s_per_rad],
+                res.tachometer == azel_plant::SensorSide::Motor,
+            ),
+            encoder_on_motor: res.encoder == azel_plant::SensorSide::Motor,
+            command: dynamics.command,
+        }),
+    };
+    let mut loops: Vec<LoopAnalysis> =
+        position_loops(&pp, position, timing, position_dynamics.as_ref())?.into();
     match inertial {
         InertialGains::Cascade(c)
             if axis.resonance.is_none()

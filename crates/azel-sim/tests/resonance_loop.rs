@@ -13,9 +13,19 @@
 //! load rings, so the two agree to the integrator's accuracy, which shrinks
 //! with the step (checked: a smaller step, a smaller mismatch; measured
 //! 3.4e-4 of the step at h = T/4 and 9.8e-5 at h = T/8).
+//!
+//! The position loop likewise: the fine PID (its ellipse larger than the move,
+//! so it runs from the first sample) on the encoder at the motor, the
+//! tachometer's rate as its derivative, a notch on the command, around the
+//! same two-mass elevation axis: the simulated load angle after a setpoint
+//! step against `azel_design::loops::position_filtered`. No gyro is in this
+//! loop and, with friction off, the plant between samples is linear with a
+//! held command, which ETDRK4 integrates exactly (the shaft by its exact
+//! update, the rest with a zero remainder), so the two agree to rounding at any
+//! step (measured 6e-15 of the step at h = T/4 and T/8).
 
 use azel_control::{FilterKind, InertialLaw, KiSchedule};
-use azel_design::loops::{RatePlant, rate_loops_filtered};
+use azel_design::loops::{RatePlant, position_filtered, rate_loops_filtered};
 use azel_plant::{FrictionModel, Resonance, SensorSide};
 use azel_scenario::{ControlMode, builtin, resolve};
 use azel_sim::run::simulate_with;
@@ -118,4 +128,88 @@ fn cascade_with_mode_and_filters_matches_the_design_model() {
             "converges to the model: {coarse:.3e} -> {fine:.3e}"
         );
     }
+}
+
+fn position_mismatch(step_s: f64) -> f64 {
+    let mut s = builtin("fig8-position-steps").unwrap().load().unwrap();
+    s.plant.friction_model = FrictionModel::None;
+    s.base_motion = azel_plant::BaseMotion::None;
+    let r = Resonance {
+        motor_inertia_kg_m2: 4.0,
+        stiffness_nm_per_rad: 2.0e6,
+        damping_nm_s_per_rad: 20.0,
+        encoder: SensorSide::Motor,
+        tachometer: SensorSide::Motor,
+    };
+    s.plant.elevation.resonance = Some(r);
+    s.simulation.step_s = step_s;
+    s.simulation.trace_rate_hz = 1000.0;
+    s.duration_s = SAMPLES as f64 * 1e-3;
+    let c = s.control.as_mut().unwrap();
+    c.mode = ControlMode::Position;
+    c.filters.elevation.command.push(FilterKind::Notch {
+        centre_hz: 80.0,
+        depth_db: 20.0,
+        width_hz: 30.0,
+    });
+    let timing = azel_scenario::resolve::timing(&s).unwrap();
+    let mut spec = resolve(&s).unwrap().spec;
+    let Commands::ClosedLoop(cl) = &mut spec.commands else {
+        unreachable!()
+    };
+    let g = &mut cl.config.position[1];
+    g.e_lim_rad = 1e3;
+    g.qdot_lim_rad_s = 1e3;
+    let (kp, ki, kd) = (
+        g.kp_fine_v_per_rad,
+        g.ki_fine_v_per_rad_s,
+        g.kd_fine_v_s_per_rad,
+    );
+    let step = 1e-4;
+    cl.position.azimuth = Profile::Constant { value: 0.0 };
+    // One sample late: the fine PID starts at rest with a zero integral.
+    cl.position.elevation = Profile::Step {
+        before: 0.0,
+        after: step,
+        time_s: 0.5e-3,
+    };
+    let filters = cl.config.filters;
+    let mut src = azel_sim::closed_loop::ClosedLoop::new(cl).unwrap();
+    let out = simulate_with(&spec, &mut src).unwrap();
+    let sim = out.trace.column("el_rad").unwrap();
+    let p = &s.plant.elevation;
+    let plant = RatePlant::two_mass(
+        p.drive.axis_torque_per_volt(),
+        [r.motor_inertia_kg_m2, s.plant.inertia.iyy2_kg_m2],
+        0.0,
+        [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
+        true,
+    );
+    let model = position_filtered(&plant, true, [kp, ki, kd], &filters.command[1], timing).unwrap();
+    assert!(
+        model.pole_radius() < 1.0,
+        "a stable loop: {}",
+        model.pole_radius()
+    );
+    // The model's step at sample 0; the run's at sample 1.
+    let want = model.step_response(SAMPLES);
+    assert!(want.iter().any(|y| *y > 0.5), "the response moves");
+    assert_eq!(sim[0], 0.0);
+    sim[1..]
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a - step * b).abs() / step)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn position_loop_with_mode_and_notch_matches_the_design_model() {
+    let coarse = position_mismatch(2.5e-4);
+    let fine = position_mismatch(1.25e-4);
+    eprintln!("position: max |sim - model| / step = {coarse:.2e} (h = T/4), {fine:.2e} (h = T/8)");
+    assert!(fine < 2e-4, "{fine:.3e}");
+    assert!(
+        fine <= coarse,
+        "converges to the model: {coarse:.3e} -> {fine:.3e}"
+    );
 }
