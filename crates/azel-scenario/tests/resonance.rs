@@ -33,3 +33,29 @@ fn the_notch_restores_stability() {
     let (with, _) = cascade_radius("elevation-mode-notch");
     assert!(with < 1.0, "stable with the notch: {with}");
 }
+
+/// The position loops of a two-mass axis are modelled around it too (the
+/// report's sampled PD and fine PID name the two-mass plant in their notes).
+#[test]
+fn the_position_loops_see_the_mode() {
+    for name in ["elevation-mode", "elevation-mode-notch"] {
+        let s = builtin(name).unwrap().load().unwrap();
+        let a = resolve(&s).unwrap().analysis.expect("analysed");
+        for l in a.axes[1]
+            .loops
+            .iter()
+            .filter(|l| l.name.starts_with("position"))
+        {
+            eprintln!(
+                "{name} {}: sampled max |z| = {:.6}",
+                l.name, l.sampled_pole_radius
+            );
+            assert!(
+                l.notes.iter().any(|n| n.contains("two-mass rate plant")),
+                "{name} {}: {:?}",
+                l.name,
+                l.notes
+            );
+        }
+    }
+}
