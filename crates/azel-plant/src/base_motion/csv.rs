@@ -462,6 +462,38 @@ mod tests {
         BaseLog::parse(text, &ReadOptions::default())
     }
 
+    /// The log's specific force, interpolated, reaches the imbalance torque: a
+    /// head whose centre sits `r_z` below the elevation axis, at zero angles, feels
+    /// `tau = -m r_z f_x` from a forward specific force `f_x` (the axis component
+    /// of `r x (-m f)`, `disturbance` module doc), and gravity's `f_z` not at all.
+    #[test]
+    fn the_logged_specific_force_drives_the_imbalance() {
+        let log = parse(
+            "t_s,pitch_rate_rad_s,accel_x_m_s2,accel_y_m_s2,accel_z_m_s2\n0,0,1,0,-9.8\n1,0,3,0,-9.8\n",
+        )
+        .unwrap();
+        assert!(log.has_acceleration());
+        let s = log.at(0.5);
+        assert_eq!(s.specific_force_m_s2, Some([2.0, 0.0, -9.8]));
+        let (m, rz) = (5.0, 0.1);
+        let head = crate::disturbance::AxisDisturbance {
+            imbalance: Some(crate::disturbance::Imbalance {
+                mass_kg: m,
+                offset_m: [0.0, 0.0, rz],
+            }),
+            ..Default::default()
+        };
+        let none = crate::disturbance::AxisDisturbance::default();
+        let tau = crate::disturbance::torques_nm([&none, &head], [0.0; 2], [0.0; 2], &s);
+        assert!((tau[1] - (-m * rz * 2.0)).abs() < 1e-12, "{tau:?}");
+        // Without the acceleration columns: gravity alone, level, no torque here.
+        let plain = parse("t_s,pitch_rate_rad_s\n0,0\n1,0\n").unwrap();
+        assert!(!plain.has_acceleration());
+        let tau =
+            crate::disturbance::torques_nm([&none, &head], [0.0; 2], [0.0; 2], &plain.at(0.5));
+        assert!(tau[1].abs() < 1e-12, "{tau:?}");
+    }
+
     #[test]
     fn linear_rates_and_their_integral() {
         let log = parse("t_s,yaw_rate_rad_s\n0,0\n1,2\n2,2\n").unwrap();
