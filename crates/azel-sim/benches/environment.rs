@@ -1,0 +1,120 @@
+//! What the real environment costs (issue 12's budget: the PSD and CSV sources and
+//! the two-mass model keep the paper scenario within 25 % of its cost without
+//! them): the paper's 160 s inertial LuGre scenario (`fig10-inertial-lugre`,
+//! through `simulate`) against the same scenario with
+//!
+//! - PSD base motion (`vehicle-vibration-psd`'s tables, synthesized from the seed),
+//! - a replayed CSV log of eq. (15) sampled at 100 Hz (the motion it replaces),
+//! - a two-mass elevation (a stiff shaft, mode near 835 Hz, sensors on the motor),
+//!
+//! each printed as the ratio of the best of several interleaved CPU times (the
+//! thread's time on a CPU, `/proc/thread-self/schedstat`: the machine is shared).
+//! The runs differ in their motion, so the ratio holds the source's own cost and
+//! that of the friction events the motion causes.
+//!
+//! Measured 2026-12-15 (shared 2-core machine, the integrator before its speed
+//! rewrite): PSD 1.34 x (7,258 friction events against 1,336), CSV 1.27 x (1,386
+//! events), two-mass 6.5 x (142,788 events: the lightly damped motor side,
+//! zeta = 0.01, reverses under LuGre at every ring of the shaft). None within the
+//! issue's 25 % yet; the event count, not the sources themselves, dominates.
+//!
+//! Run: `cargo bench -p azel-sim --bench environment`.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use azel_plant::{Resonance, SensorSide};
+use azel_scenario::Scenario;
+
+/// This thread's CPU time, s (the wall clock where schedstat is missing).
+fn cpu_time_s(wall0: Instant) -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|t| t.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or_else(|| wall0.elapsed().as_secs_f64(), |ns| ns * 1e-9)
+}
+
+const NAME: &str = "fig10-inertial-lugre";
+const ROUNDS: usize = 5;
+
+/// The paper scenario's text with its `[base_motion]` table replaced.
+fn with_base_motion(table: &str) -> String {
+    let text = azel_scenario::builtin(NAME).expect("built in").text;
+    let a = text.find("[base_motion]").expect("has a base motion");
+    let b = a + text[a..].find("\n\n").expect("table ends");
+    format!("{}{}{}", &text[..a], table, &text[b..])
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; nothing to configure.
+    let ideal = azel_scenario::builtin(NAME).unwrap().load().unwrap();
+    let psd = azel_scenario::load_str(
+        &with_base_motion(
+            "[base_motion]\nkind = \"psd\"\n\
+             roll_rate_psd = [[0.5, 1.0e-7], [2.0, 1.0e-6], [10.0, 1.0e-6], [50.0, 1.0e-8]]\n\
+             pitch_rate_psd = [[0.5, 1.0e-7], [2.0, 1.0e-6], [10.0, 1.0e-6], [50.0, 1.0e-8]]\n\
+             yaw_rate_psd = [[0.5, 2.5e-8], [2.0, 2.5e-7], [10.0, 2.5e-7], [50.0, 2.5e-9]]",
+        ),
+        "psd.toml",
+    )
+    .expect("loads");
+    let dir = std::env::temp_dir().join(format!("azel-bench-environment-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut log = String::from("t_s,roll_rad,pitch_rad,yaw_rad\n");
+    for k in 0..=16_000 {
+        let t = f64::from(k) / 100.0;
+        let v = 0.083 * (0.08 * t - std::f64::consts::FRAC_PI_2).sin();
+        log += &format!("{t},{v},{v},{v}\n");
+    }
+    std::fs::write(dir.join("eq15.csv"), log).unwrap();
+    let path = dir.join("csv.toml");
+    std::fs::write(
+        &path,
+        with_base_motion("[base_motion]\nkind = \"csv\"\nfile = \"eq15.csv\""),
+    )
+    .unwrap();
+    let csv = azel_scenario::load_file(&path).expect("loads");
+    let mut two_mass = ideal.clone();
+    two_mass.plant.elevation.resonance = Some(Resonance {
+        motor_inertia_kg_m2: 2.0,
+        stiffness_nm_per_rad: 5.0e7,
+        damping_nm_s_per_rad: 200.0,
+        encoder: SensorSide::Motor,
+        tachometer: SensorSide::Motor,
+    });
+    let variants: [(&str, &Scenario); 4] = [
+        ("ideal", &ideal),
+        ("PSD base motion", &psd),
+        ("CSV replay of (15) at 100 Hz", &csv),
+        ("two-mass elevation", &two_mass),
+    ];
+    let specs: Vec<_> = variants
+        .iter()
+        .map(|(what, s)| {
+            let r = azel_scenario::resolve(s).unwrap();
+            let out = r.run().unwrap_or_else(|e| panic!("{what}: {e}"));
+            println!(
+                "{what}: {} friction events, {} accepted steps",
+                out.summary.numerics.events, out.summary.numerics.steps
+            );
+            r
+        })
+        .collect();
+    let origin = Instant::now();
+    let mut best = vec![f64::INFINITY; specs.len()];
+    for _ in 0..ROUNDS {
+        for (b, r) in best.iter_mut().zip(&specs) {
+            let t0 = cpu_time_s(origin);
+            black_box(r.run().unwrap());
+            *b = b.min(cpu_time_s(origin) - t0);
+        }
+    }
+    for ((what, _), b) in variants.iter().zip(&best) {
+        println!(
+            "{what}: 160 s in {b:.3} s of CPU, {:.3} x the ideal ({:+.1} %)",
+            b / best[0],
+            100.0 * (b / best[0] - 1.0)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
