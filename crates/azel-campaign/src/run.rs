@@ -33,7 +33,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use azel_sim::SimError;
+use azel_scenario::Scenario;
+use azel_sim::{RunOutput, RunSpec, SimError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -267,23 +268,59 @@ pub fn shard_runs(c: &Campaign, shard: Shard) -> Vec<u64> {
     (0..c.file.runs).filter(|&i| shard.contains(i)).collect()
 }
 
+/// The run of one sample with one controller: the controller's nominal run
+/// ([`azel_scenario::Resolved::spec_on`]: its gains, timing and specs) on the
+/// sample's plant, sensors, base motion, initial state and noise seed, with the
+/// trace cut to what the record needs ([`untraced`]).
+pub fn run_spec(scenario: &Scenario, controller: &Controller) -> RunSpec {
+    let mut spec = controller.resolved.spec_on(scenario);
+    untraced(&mut spec);
+    spec
+}
+
+/// Cuts the trace of a run whose metrics read no trace row but the last
+/// ([`azel_sim::metrics::reads_trace_rows`]) to its first and last rows: one row
+/// every `N` samples for a run of `N` samples, so the trace holds 3 rows
+/// whatever the duration (a campaign never writes the trace; the 160 s paper
+/// scenario's 100 Hz trace is 16,002 rows, 2.7 MB, per simulation). The metrics,
+/// verdicts and so the record are bit for bit those of the full trace
+/// (`tests/memory.rs` checks it). A position-mode run or a mission profile
+/// keeps its trace rate; so does a run too short to simulate (the engine
+/// refuses it with its own message).
+pub fn untraced(spec: &mut RunSpec) {
+    if azel_sim::metrics::reads_trace_rows(spec) {
+        return;
+    }
+    if let Ok(cost) = azel_sim::estimate(spec) {
+        // The engine's decimation is a u32 of samples per row.
+        let per_row = cost.samples.min(u64::from(u32::MAX)) as f64;
+        spec.simulation.trace_rate_hz = spec.simulation.control_rate_hz / per_row;
+    }
+}
+
 /// Simulates one sample with one controller.
 pub fn simulate(sample: &Sample, controller: &Controller) -> ControllerResult {
-    let fail = |outcome, message: String| ControllerResult {
+    match &sample.scenario {
+        Ok(s) => result(controller, azel_sim::simulate(&run_spec(s, controller))),
+        Err(e) => failed(controller, Outcome::Invalid, e.clone()),
+    }
+}
+
+fn failed(controller: &Controller, outcome: Outcome, message: String) -> ControllerResult {
+    ControllerResult {
         controller: controller.name.clone(),
         outcome,
         message: Some(message),
         metrics: BTreeMap::new(),
         specs: Vec::new(),
         pass: false,
-    };
-    let scenario = match &sample.scenario {
-        Ok(s) => s,
-        Err(e) => return fail(Outcome::Invalid, e.clone()),
-    };
-    // The controller keeps the nominal configuration (its gains and its own output
-    // limit); only the plant is dispersed.
-    match azel_sim::simulate(&controller.resolved.spec_on(scenario)) {
+    }
+}
+
+/// The record of one simulation of `controller`: its finite metrics as
+/// `axis.name`, its verdicts, or how it failed.
+pub fn result(controller: &Controller, out: Result<RunOutput, SimError>) -> ControllerResult {
+    match out {
         Ok(out) => {
             let s = out.summary;
             let metrics = s
@@ -314,8 +351,8 @@ pub fn simulate(sample: &Sample, controller: &Controller) -> ControllerResult {
                 pass: s.pass,
             }
         }
-        Err(e @ SimError::Diverged { .. }) => fail(Outcome::Diverged, e.to_string()),
-        Err(e) => fail(Outcome::Invalid, e.to_string()),
+        Err(e @ SimError::Diverged { .. }) => failed(controller, Outcome::Diverged, e.to_string()),
+        Err(e) => failed(controller, Outcome::Invalid, e.to_string()),
     }
 }
 

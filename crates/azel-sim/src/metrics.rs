@@ -17,7 +17,20 @@ use crate::integrator::Integrator;
 use crate::plant_model::{AxisMode, PHI, Q, V};
 use crate::psd::{self, Psd};
 use crate::setup::{ClosedLoopSpec, ControlMode};
-use crate::{SpecVerdict, Trace};
+use crate::{RunSpec, SpecVerdict, Trace};
+
+/// Whether the metrics and verdicts of `spec` read trace rows other than the
+/// last one: a position-mode run (settling time, overshoot and the limit cycle's
+/// period come from the recorded rows) or a mission profile (every segment's
+/// statistics, [`crate::segments`]). Every other run (open loop; inertial mode
+/// without segments) takes its metrics from the per-sample [`SampleStats`], the
+/// [`PointingSeries`] and the final state alone, so its summary does not depend
+/// on `simulation.trace_rate_hz`: a caller that never writes the trace (a
+/// campaign) may record only the first and last rows.
+pub fn reads_trace_rows(spec: &RunSpec) -> bool {
+    spec.closed_loop()
+        .is_some_and(|c| c.mode == ControlMode::Position || !c.segments.is_empty())
+}
 
 /// LuGre has no stuck state (the bristles always let the axis creep): an axis
 /// counts as stuck below 1 % of the default Stribeck speed, rad/s.
