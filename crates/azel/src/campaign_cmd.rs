@@ -209,12 +209,15 @@ pub(crate) fn campaign(args: CampaignArgs) -> Result<Status, Failure> {
 }
 
 /// Refuses a campaign whose every simulation is past the run caps (samples; the
-/// traces of the worker threads held at once).
+/// traces of the worker threads held at once, as the campaign records them:
+/// [`run::untraced`] keeps two rows of an inertial run).
 fn check_simulation_cost(c: &Campaign, threads: Option<usize>) -> Result<(), Failure> {
     let limits = azel_sim::Limits::default();
     let workers = threads.unwrap_or_else(rayon::current_num_threads) as u64;
     for ctl in &c.controllers {
-        let e = azel_sim::estimate(&ctl.resolved.spec)
+        let mut spec = ctl.resolved.spec.clone();
+        run::untraced(&mut spec);
+        let e = azel_sim::estimate(&spec)
             .map_err(|e| bad(format!("{} ({}): {e}", c.file.name, ctl.name)))?;
         let memory = e.trace_bytes.saturating_mul(workers);
         if e.samples > limits.max_samples || memory > limits.max_trace_bytes {
