@@ -1,6 +1,6 @@
 //! The pointing-error budget of a scenario: the run with each error source
-//! alone, the run with all of them, their root-sum-square, and beside each gyro
-//! noise term the linear prediction from the design's sampled closed loop.
+//! alone, the run with all of them, their root-sum-square, and beside each linear
+//! noise term (gyro, tachometer, quantization) the linear prediction from the design's sampled closed loop.
 //!
 //! # Example
 //!
@@ -43,22 +43,36 @@
 //!
 //! # Linear prediction
 //!
-//! For the gyro's additive error terms (angle random walk, bias, bias
-//! instability, rate random walk) of a cascade controller, the prediction is
-//! [`azel_design::noise`]'s: the term as the sampled gyro error model draws it,
-//! through the axis's sampled cascade with the angle as a state (inner gains,
-//! `outer_kp_small` and the `K_i` schedule's moving-axis value (its design
-//! point; the standstill value is past the linear loop's stability limit), the run's timing,
-//! friction off). The RMS is the square root of the expected mean square over
-//! the settled window from the covariance recursion, the jitter the band integral
-//! above the cut-off. It is the expected value over seeds: one seed's random walk
-//! scatters about it by tens of percent (`azel-sim/tests/gyro_noise_linear.rs`
-//! checks both predictions against the simulator within 5 %).
+//! For the linear error terms of a cascade controller, the prediction is
+//! [`azel_design::noise`]'s: the term as its model draws it, through the axis's
+//! sampled cascade with the angle as a state ([`noise::cascade_noise_path`]:
+//! inner gains, `outer_kp_small` and the `K_i` schedule's moving-axis value (its
+//! design point; the standstill value is past the linear loop's stability limit),
+//! the run's timing and rate source, friction off), entering where it enters:
 //!
-//! The model's inner loop reads a tachometer: with `rate_source =
-//! "encoder-difference"` (whose low-pass is not in the model) and for other
-//! laws than the cascade there is no prediction.
+//! | source | error | enters |
+//! |---|---|---|
+//! | gyro angle random walk, bias, bias instability, rate random walk | as `gyro_error` draws them | the gyro reading |
+//! | gyro quantization | white, `LSB^2/12` (at the control rate only) | the gyro reading |
+//! | tachometer | its white noise, `D^2 f_s` per sample | the tachometer reading (none under `encoder-difference`) |
+//! | encoder | its quantization, `LSB^2/12` | the encoder reading, through the difference and its low-pass (none under `tachometer`) |
+//! | command quantization | `LSB^2/12`, `LSB = 2 U_max / 2^bits` | the held command |
 //!
+//! The RMS is the square root of the expected mean square over the settled
+//! window from the covariance recursion, the jitter the band integral above the
+//! cut-off. It is the expected value over seeds: one seed's random walk (the gyro
+//! terms: the loop holds the gyro's integral, not the angle) scatters about it
+//! by tens of percent; the tachometer, encoder and command errors are held by
+//! the outer integral and one long run matches (`azel-sim/tests/gyro_noise_linear.rs`
+//! and `sensor_noise_linear.rs` check each against the simulator within 5 %).
+//!
+//! A quantizer's white model holds while its signal crosses many steps between
+//! samples, as under base motion in the full run. Alone on the platform at rest
+//! the quantized signal sits on one code and its error is a constant: the row
+//! reads (near) zero beside a prediction of what the quantizer adds to a busy
+//! signal. Scale factor, ripple, cross-axis and interpolation errors act only
+//! under motion and are not predicted.
+
 //! # Determinism
 //!
 //! The runs are independent and run in parallel (rayon); each is a pure function
@@ -67,7 +81,7 @@
 
 use azel_control::InertialLaw;
 use azel_design::loops::SampledClosedLoop;
-use azel_design::noise::{self, GyroErrorInput};
+use azel_design::noise::{self, GyroErrorInput, NoiseEntry, RateMeasurement};
 use azel_plant::sensors::{GyroGrade, GyroParams, RateSource};
 use azel_plant::{AXIS_NAMES, BaseMotion, FrictionModel};
 use azel_scenario::{Resolved, Scenario};
@@ -89,6 +103,17 @@ pub enum Linear {
     GyroBiasInstability,
     /// Gyro rate random walk.
     GyroRateRandomWalk,
+    /// Gyro quantization: white `LSB^2/12` on the gyro reading.
+    GyroQuantization,
+    /// Tachometer white noise on the inner loop's rate reading (its scale and
+    /// ripple act only under motion: not predicted).
+    TachometerNoise,
+    /// Encoder quantization, white `LSB^2/12` on the reading the encoder-difference
+    /// rate estimator differences (its interpolation error, a function of the
+    /// angle, is not predicted).
+    EncoderQuantization,
+    /// Command quantization, white `LSB^2/12` on the held command.
+    CommandQuantization,
 }
 
 /// One error source: its name and how to copy it from one scenario to another.
@@ -161,23 +186,27 @@ pub const SOURCES: &[Source] = &[
     ),
     gyro_term!("gyro scale factor", scale_factor_error_ppm, Linear::None),
     gyro_term!("gyro cross-axis", cross_axis_sensitivity_ppm, Linear::None),
-    gyro_term!("gyro quantization", resolution_rad_s, Linear::None),
+    gyro_term!(
+        "gyro quantization",
+        resolution_rad_s,
+        Linear::GyroQuantization
+    ),
     gyro_term!("gyro range", range_rad_s, Linear::None),
     gyro_term!("gyro output rate", output_rate_hz, Linear::None),
     Source {
         name: "tachometer",
         copy: |to, from| to.sensors.tachometer = from.sensors.tachometer,
-        linear: Linear::None,
+        linear: Linear::TachometerNoise,
     },
     Source {
         name: "encoder",
         copy: |to, from| to.sensors.encoder = from.sensors.encoder,
-        linear: Linear::None,
+        linear: Linear::EncoderQuantization,
     },
     Source {
         name: "command quantization",
         copy: |to, from| copy_actuator(to, from, |t, f| t.command_bits = f.command_bits),
-        linear: Linear::None,
+        linear: Linear::CommandQuantization,
     },
     Source {
         name: "torque ripple",
@@ -517,37 +546,72 @@ fn window_samples(s: &Scenario, settling_s: f64) -> (usize, usize) {
     )
 }
 
-/// The pointing loops of both axes for a cascade controller (none for another
-/// law or when the model cannot be built).
-fn pointing_models(s: &Scenario, resolved: &Resolved) -> Option<[SampledClosedLoop; 2]> {
-    // The model's inner loop reads the tachometer: the encoder difference's
-    // filter is not in it.
-    if s.sensors.rate_source != RateSource::Tachometer {
-        return None;
+/// What the linear prediction needs of one axis for a cascade controller: the
+/// rate-plant gain `b = R K_tau / J`, the inner and outer PI gains.
+#[derive(Debug, Clone, Copy)]
+struct AxisModel {
+    b: f64,
+    inner: [f64; 2],
+    outer: [f64; 2],
+}
+
+/// The linear models of both axes for a cascade controller (none for another
+/// law or when the timing cannot be built).
+struct PointingModels {
+    axes: [AxisModel; 2],
+    timing: azel_design::tf::Timing,
+    rate: RateMeasurement,
+}
+
+impl PointingModels {
+    /// The loop of axis `i` driven by an error at `entry`.
+    fn path(&self, s: &Scenario, i: usize, entry: NoiseEntry) -> Option<SampledClosedLoop> {
+        let m = &self.axes[i];
+        noise::cascade_noise_path(
+            0.0,
+            m.b,
+            &s.sensors.gyro,
+            m.inner,
+            m.outer,
+            self.timing,
+            self.rate,
+            entry,
+        )
+        .ok()
     }
+}
+
+fn pointing_models(s: &Scenario, resolved: &Resolved) -> Option<PointingModels> {
     let config = resolved.config()?;
     let InertialLaw::Cascade(gains) = &config.inertial else {
         return None;
     };
     let timing = azel_scenario::resolve::timing(s).ok()?;
+    let f_s = s.simulation.control_rate_hz;
+    let rate = match s.sensors.rate_source {
+        RateSource::Tachometer => RateMeasurement::Tachometer,
+        RateSource::EncoderDifference => RateMeasurement::EncoderDifference {
+            cutoff_hz: s.sensors.encoder_rate_filter_hz_at(f_s),
+        },
+    };
     let b = [
         s.plant.azimuth.drive.axis_torque_per_volt()
             / s.plant.inertia.azimuth_kg_m2(s.initial.theta_rad),
         s.plant.elevation.drive.axis_torque_per_volt() / s.plant.inertia.iyy2_kg_m2,
     ];
-    let model = |i: usize| {
+    let axis = |i: usize| {
         let g = &gains[i];
-        noise::cascade_pointing(
-            0.0,
-            b[i],
-            &s.sensors.gyro,
-            [g.inner_kp_v_s_per_rad, g.inner_ki_v_per_rad],
-            [g.outer_kp_small, moving_axis_ki(g)],
-            timing,
-        )
-        .ok()
+        AxisModel {
+            b: b[i],
+            inner: [g.inner_kp_v_s_per_rad, g.inner_ki_v_per_rad],
+            outer: [g.outer_kp_small, moving_axis_ki(g)],
+        }
     };
-    Some([model(0)?, model(1)?])
+    Some(PointingModels {
+        axes: [axis(0), axis(1)],
+        timing,
+        rate,
+    })
 }
 
 /// The design point of the scheduled outer `K_i`: the schedule's last
@@ -561,46 +625,73 @@ fn moving_axis_ki(g: &azel_control::CascadeGains<f64>) -> f64 {
         .map_or(g.outer_ki_large_per_s, |p| p.ki_per_s)
 }
 
-/// The gyro error input of a linear source as the error model draws it at its
-/// output rate (`azel_plant::sensors::gyro_error`).
-fn gyro_input(s: &Scenario, linear: Linear) -> Option<GyroErrorInput> {
+/// Where a linear source's error enters the loop and, per axis, the error
+/// process as the models draw it (`azel_plant::sensors::gyro_error` at the gyro's
+/// output rate, the tachometer's `D sqrt(f_s)` per sample, `LSB^2/12` for a
+/// quantizer).
+fn noise_input(s: &Scenario, linear: Linear) -> Option<(NoiseEntry, [GyroErrorInput; 2])> {
     let terms = s.sensors.gyro.error_spec().to_si();
-    let f_o = terms.output_rate_hz.unwrap_or(s.simulation.control_rate_hz);
+    let f_s = s.simulation.control_rate_hz;
+    let f_o = terms.output_rate_hz.unwrap_or(f_s);
     let h = 1.0 / f_o;
+    let white = |variance: f64| GyroErrorInput::White { variance };
+    let gyro = |input: GyroErrorInput| Some((NoiseEntry::Gyro, [input; 2]));
     match linear {
         Linear::None => None,
-        Linear::GyroWhite => Some(GyroErrorInput::White {
-            variance: terms.white_noise_rad_s_per_rt_hz.powi(2) * f_o,
-        }),
-        Linear::GyroBias => Some(GyroErrorInput::Constant {
+        Linear::GyroWhite => gyro(white(terms.white_noise_rad_s_per_rt_hz.powi(2) * f_o)),
+        Linear::GyroBias => gyro(GyroErrorInput::Constant {
             value_rad_s: terms.bias_rad_s,
         }),
         Linear::GyroBiasInstability => {
             let sigma = terms.gauss_markov_sigma_rad_s();
             let pole = (-h / terms.bias_correlation_time_s).exp();
-            Some(GyroErrorInput::FirstOrder {
+            gyro(GyroErrorInput::FirstOrder {
                 pole,
                 drive_variance: sigma * sigma * (1.0 - pole * pole),
                 initial_variance: sigma * sigma,
             })
         }
-        Linear::GyroRateRandomWalk => Some(GyroErrorInput::FirstOrder {
+        Linear::GyroRateRandomWalk => gyro(GyroErrorInput::FirstOrder {
             pole: 1.0,
             drive_variance: terms.rate_random_walk_rad_s_per_rt_s.powi(2) * h,
             initial_variance: 0.0,
         }),
+        // A held output (output rate below the control rate) is not white at
+        // the control rate: no prediction.
+        Linear::GyroQuantization => (f_o == f_s)
+            .then(|| gyro(white(noise::quantization_variance(terms.resolution_rad_s))))
+            .flatten(),
+        Linear::TachometerNoise => Some((
+            NoiseEntry::Tachometer,
+            [white(s.sensors.tachometer.noise_density_rad_s_per_rt_hz.powi(2) * f_s); 2],
+        )),
+        Linear::EncoderQuantization => Some((
+            NoiseEntry::Encoder,
+            [white(noise::quantization_variance(
+                s.sensors.encoder.resolution_rad(),
+            )); 2],
+        )),
+        Linear::CommandQuantization => {
+            let lsb = |a: &azel_plant::AxisParams| {
+                noise::quantization_variance(a.actuator.command_lsb_v(a.drive.amplifier_limit_v))
+            };
+            Some((
+                NoiseEntry::Command,
+                [white(lsb(&s.plant.azimuth)), white(lsb(&s.plant.elevation))],
+            ))
+        }
     }
 }
 
 fn predict(
     s: &Scenario,
     linear: Linear,
-    models: &[SampledClosedLoop; 2],
+    models: &PointingModels,
     (start, end): (usize, usize),
     cutoff_hz: Option<f64>,
     axes: &mut AxesBudget,
 ) {
-    let Some(input) = gyro_input(s, linear) else {
+    let Some((entry, inputs)) = noise_input(s, linear) else {
         return;
     };
     let f_n = 0.5 * s.simulation.control_rate_hz;
@@ -608,9 +699,13 @@ fn predict(
         .into_iter()
         .enumerate()
     {
+        let Some(path) = models.path(s, i, entry) else {
+            continue;
+        };
+        let input = inputs[i];
         a.predicted_rms_mrad =
-            Some(1e3 * noise::windowed_mean_square(&models[i], input, start, end).sqrt());
+            Some(1e3 * noise::windowed_mean_square(&path, input, start, end).sqrt());
         a.predicted_jitter_mrad =
-            cutoff_hz.map(|f_c| 1e3 * noise::band_mean_square(&models[i], input, f_c, f_n).sqrt());
+            cutoff_hz.map(|f_c| 1e3 * noise::band_mean_square(&path, input, f_c, f_n).sqrt());
     }
 }

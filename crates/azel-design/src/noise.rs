@@ -16,6 +16,15 @@
 //! `E w^2 = q` (Gauss-Markov bias instability: `alpha = exp(-T/tau)`; rate random
 //! walk: `alpha = 1`, `s_0 = 0`).
 //!
+//! The other additive errors of the loop enter elsewhere
+//! ([`cascade_noise_path`]): white tachometer noise on the inner loop's rate
+//! reading, the command's quantization on the held command, the encoder's
+//! quantization on the reading the encoder-difference rate estimator
+//! differences (its low-pass in the loop). A quantizer's error is modelled as
+//! white of variance `LSB^2 / 12` ([`quantization_variance`]), which holds while
+//! the quantized signal crosses many steps between samples; a signal at rest
+//! sits on one code and its error is a constant.
+//!
 //! Two predictions:
 //! - **Mean square over a window** ([`windowed_mean_square`]): the covariance
 //!   recursion `P[k+1] = A P A^T + B Q B^T` from `P[0]` (the process's initial
@@ -29,13 +38,15 @@
 //!   finite for `f_c > 0` even for the random walk. A constant bias has none.
 //!
 //! Checked against the simulator (friction off, linear loop):
-//! `azel-sim/tests/gyro_noise_linear.rs`.
+//! `azel-sim/tests/gyro_noise_linear.rs` (gyro noise) and
+//! `azel-sim/tests/sensor_noise_linear.rs` (tachometer noise, command, encoder
+//! and gyro quantization).
 
 use azel_plant::sensors::GyroParams;
 use nalgebra::{DMatrix, DVector, RowDVector};
 
 use crate::error::DesignError;
-use crate::loops::{SampledClosedLoop, cascade_law, close, rate_and_gyro};
+use crate::loops::{Law, SampledClosedLoop, cascade_law, close, rate_and_gyro};
 use crate::tf::{Timing, resolvent};
 
 /// An additive error on the sampled gyro reading, rad/s, per control sample.
@@ -94,6 +105,154 @@ pub fn cascade_pointing(
         timing,
         &law,
     )
+}
+
+/// The inner loop's rate measurement in [`cascade_noise_path`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RateMeasurement {
+    /// A tachometer: the axis rate `v` at the sample.
+    Tachometer,
+    /// The encoder's backward difference through the first-order low-pass of
+    /// `azel_control::rate` (`y_k = y_(k-1) + a ((m_k - m_(k-1)) / T - y_(k-1))`,
+    /// `a = 1 - exp(-2 pi f_c T)`), the encoder reading the angle (no base motion:
+    /// the relative angle is the inertial one).
+    EncoderDifference {
+        /// The low-pass cut-off `f_c`, Hz.
+        cutoff_hz: f64,
+    },
+}
+
+/// Where an additive error enters the loop of [`cascade_noise_path`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoiseEntry {
+    /// On the sampled gyro reading: `e_o = r - (g + n)`.
+    Gyro,
+    /// On the tachometer reading: `e_i = w - (v + n)` (no path when the inner loop
+    /// differences the encoder instead).
+    Tachometer,
+    /// On the encoder reading `m_k = q_k + n_k` (a path only when the inner loop
+    /// differences the encoder: the inertial cascade reads no angle otherwise).
+    Encoder,
+    /// On the command: the plant receives `u_k + n_k`, held with the command
+    /// (DAC quantization).
+    Command,
+}
+
+/// The pointing loop of [`cascade_pointing`] with the inner loop reading `rate`,
+/// driven by an additive error at `entry` instead of the reference: the returned
+/// loop's `b` is that error's input column, its output the inertial angle `phi`.
+/// Its states are `[v, g, gdot, phi, (u[k-1]), x_i, x_o]`, with the encoder
+/// difference's `[m_(k-1), y_(k-1)]` after them. The laws, per sample:
+///
+/// ```text
+/// e_o = r - (g + n_g)                 w = K_po e_o + K_io x_o
+/// meas = v + n_t                      (tachometer)
+///      = (1-a) y + a (phi + n_e - m) / T  (encoder difference)
+/// e_i = w - meas                      u = K_pi e_i + K_ii x_i (+ n_u at the plant)
+/// x_i += T e_i, x_o += T e_o, m <- phi + n_e, y <- meas
+/// ```
+///
+/// An entry the loop does not read (the tachometer under the encoder
+/// difference, the encoder under the tachometer) gives a zero column: the error
+/// has no path to the angle.
+///
+/// # Errors
+/// As [`crate::tf::StateSpace::c2d_zoh_delayed`].
+#[allow(clippy::too_many_arguments)] // plant, gyro, two PIs, timing, rate sensor, entry: named
+pub fn cascade_noise_path(
+    a: f64,
+    b: f64,
+    gyro: &GyroParams,
+    inner: [f64; 2],
+    outer: [f64; 2],
+    timing: Timing,
+    rate: RateMeasurement,
+    entry: NoiseEntry,
+) -> Result<SampledClosedLoop, DesignError> {
+    let (a3, b3) = rate_and_gyro(a, b, gyro);
+    let mut pa = DMatrix::zeros(4, 4);
+    pa.view_mut((0, 0), (3, 3)).copy_from(&a3);
+    pa[(3, 0)] = 1.0;
+    let mut pb = DVector::zeros(4);
+    pb.rows_mut(0, 3).copy_from(&b3);
+    let law = noise_law(inner, outer, timing.sample_time_s, rate, entry);
+    close(
+        pa,
+        pb,
+        RowDVector::from_vec(vec![0.0, 0.0, 0.0, 1.0]),
+        timing,
+        &law,
+    )
+}
+
+/// The cascade's law of [`cascade_noise_path`] with the error at `entry` as its
+/// exogenous input (the reference set to zero), over `[v, g, gdot, phi, x_i,
+/// x_o, (m, y)]`.
+fn noise_law(
+    [inner_kp, inner_ki]: [f64; 2],
+    [outer_kp, outer_ki]: [f64; 2],
+    t: f64,
+    rate: RateMeasurement,
+    entry: NoiseEntry,
+) -> Law {
+    let on = |e: NoiseEntry| if entry == e { 1.0 } else { 0.0 };
+    let encoder = matches!(rate, RateMeasurement::EncoderDifference { .. });
+    let n = if encoder { 8 } else { 6 };
+    // Each signal: its row over the state and its coefficient of the error.
+    let mut e_o = RowDVector::zeros(n);
+    e_o[1] = -1.0;
+    let e_o_in = -on(NoiseEntry::Gyro);
+    let mut meas = RowDVector::zeros(n);
+    let meas_in = match rate {
+        RateMeasurement::Tachometer => {
+            meas[0] = 1.0;
+            on(NoiseEntry::Tachometer)
+        }
+        RateMeasurement::EncoderDifference { cutoff_hz } => {
+            let al = 1.0 - (-std::f64::consts::TAU * cutoff_hz * t).exp();
+            meas[3] = al / t;
+            meas[6] = -al / t;
+            meas[7] = 1.0 - al;
+            on(NoiseEntry::Encoder) * al / t
+        }
+    };
+    let mut e_i = &e_o * outer_kp - &meas;
+    e_i[5] += outer_ki;
+    let e_i_in = outer_kp * e_o_in - meas_in;
+    let mut u_row = &e_i * inner_kp;
+    u_row[4] += inner_ki;
+    let u_in = inner_kp * e_i_in + on(NoiseEntry::Command);
+    let m = n - 4;
+    let mut update = DMatrix::zeros(m, n);
+    let mut update_in = DVector::zeros(m);
+    update.row_mut(0).copy_from(&(&e_i * t));
+    update_in[0] = t * e_i_in;
+    update.row_mut(1).copy_from(&(&e_o * t));
+    update_in[1] = t * e_o_in;
+    if encoder {
+        // Increments: m <- phi + n_e, y <- meas.
+        update[(2, 3)] = 1.0;
+        update[(2, 6)] = -1.0;
+        update_in[2] = on(NoiseEntry::Encoder);
+        let mut dy = meas.clone();
+        dy[7] -= 1.0;
+        update.row_mut(3).copy_from(&dy);
+        update_in[3] = meas_in;
+    }
+    Law {
+        u_row,
+        u_ref: u_in,
+        update,
+        update_ref: update_in,
+    }
+}
+
+/// The per-sample variance of a uniform quantization error of step `lsb`,
+/// `lsb^2 / 12` (the error of rounding, or of truncation less its mean, of a
+/// signal that crosses many steps between samples: uniform on one step and
+/// uncorrelated from sample to sample).
+pub fn quantization_variance(lsb: f64) -> f64 {
+    lsb * lsb / 12.0
 }
 
 /// `E y_k^2` averaged over the samples `k` in `start..end` of `sys` driven from
@@ -249,6 +408,42 @@ mod tests {
             k,
         );
         assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+    }
+
+    /// The gyro error enters where the reference does with the sign flipped
+    /// (`r - (g + n)`): the same loop, its input column negated; an error the
+    /// loop does not read has no path.
+    #[test]
+    fn gyro_entry_is_the_negated_reference() {
+        let gyro = GyroParams::default();
+        let timing = Timing::new(1e-3, 1e-4).unwrap();
+        let (inner, outer) = ([0.5, 20.0], [8.0, 30.0]);
+        let r = cascade_pointing(0.0, 40.0, &gyro, inner, outer, timing).unwrap();
+        let n = cascade_noise_path(
+            0.0,
+            40.0,
+            &gyro,
+            inner,
+            outer,
+            timing,
+            RateMeasurement::Tachometer,
+            NoiseEntry::Gyro,
+        )
+        .unwrap();
+        assert_eq!(n.a, r.a);
+        assert_eq!(n.b, -&r.b);
+        let none = cascade_noise_path(
+            0.0,
+            40.0,
+            &gyro,
+            inner,
+            outer,
+            timing,
+            RateMeasurement::EncoderDifference { cutoff_hz: 100.0 },
+            NoiseEntry::Tachometer,
+        )
+        .unwrap();
+        assert!(none.b.iter().all(|x| *x == 0.0));
     }
 
     /// The band power of a pure integrator `T/(z - 1)` under white noise:
