@@ -114,3 +114,35 @@ fn a_constant_gyro_bias_is_predicted_by_the_sampled_loop() {
         );
     }
 }
+
+/// White tachometer noise alone (friction off, base at rest) is held by the
+/// outer integral: the angle is stationary and one long run's RMS is its
+/// expected value, which the budget's linear prediction (the noise at the
+/// tachometer's entry of the sampled cascade) must match within 5 %.
+#[test]
+fn tachometer_noise_is_predicted_by_the_sampled_loop() {
+    let mut s = scenario("fig10-inertial-lugre", 60.0);
+    s.sensors.tachometer.noise_density_rad_s_per_rt_hz = 2e-3;
+    let b = budget(&s).expect("budget");
+    let row = b
+        .sources
+        .iter()
+        .find(|r| r.source == "tachometer")
+        .expect("tachometer row");
+    for i in 0..2 {
+        let a = row.axes.axis(i);
+        let predicted = a.predicted_rms_mrad.expect("a prediction");
+        eprintln!(
+            "axis {i}: tachometer noise alone RMS {} mrad, predicted {predicted} mrad",
+            a.rms_mrad
+        );
+        assert!(
+            (a.rms_mrad / predicted - 1.0).abs() < 0.05,
+            "{} vs {predicted}",
+            a.rms_mrad
+        );
+    }
+    // Sources without a linear model carry no prediction.
+    assert!(b.sources.iter().all(|r| r.source != "friction"
+        || r.axes.azimuth.predicted_rms_mrad.is_none()));
+}
