@@ -143,6 +143,9 @@ fn tachometer_noise_is_predicted_by_the_sampled_loop() {
         );
     }
     // Sources without a linear model carry no prediction.
-    assert!(b.sources.iter().all(|r| r.source != "friction"
-        || r.axes.azimuth.predicted_rms_mrad.is_none()));
+    assert!(
+        b.sources
+            .iter()
+            .all(|r| r.source != "friction" || r.axes.azimuth.predicted_rms_mrad.is_none())
+    );
 }

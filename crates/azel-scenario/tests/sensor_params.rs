@@ -138,3 +138,69 @@ fn seeds_and_rms_specs_are_checked() {
         error("[sensors]\nrate_source = \"encoder-difference\"\nencoder_rate_filter_hz = 600.0\n");
     assert!(e.contains("sensors.encoder_rate_filter_hz"), "{e}");
 }
+
+/// The bad inputs, each located at its line with the field, the value
+/// and the allowed range: every noise density negative, a correlation time
+/// `<= 0`, a resolution above the range (checked for the gyro after a grade's
+/// preset too), a tachometer noise density negative.
+#[test]
+fn every_bad_sensor_input_names_line_field_and_allowed_range() {
+    let cases: &[(&str, &str, &str, &str)] = &[
+        (
+            "user.toml:4:35:",
+            "[sensors.gyro]\nangle_random_walk_deg_per_rt_hr = -0.1\n",
+            "sensors.gyro.angle_random_walk_deg_per_rt_hr = -0.1",
+            ">= 0",
+        ),
+        (
+            "user.toml:4:31:",
+            "[sensors.gyro]\nbias_instability_deg_per_hr = -1\n",
+            "sensors.gyro.bias_instability_deg_per_hr = -1",
+            ">= 0",
+        ),
+        (
+            "user.toml:4:41:",
+            "[sensors.gyro]\nrate_random_walk_deg_per_hr_per_rt_hr = -2\n",
+            "sensors.gyro.rate_random_walk_deg_per_hr_per_rt_hr = -2",
+            ">= 0",
+        ),
+        (
+            "user.toml:5:33:",
+            "[sensors.tachometer]\nscale_factor = 1.0\nnoise_density_rad_s_per_rt_hz = -1e-4\n",
+            "sensors.tachometer.noise_density_rad_s_per_rt_hz = -1e-4",
+            ">= 0",
+        ),
+        (
+            "user.toml:4:27:",
+            "[sensors.gyro]\nbias_correlation_time_s = 0.0\n",
+            "sensors.gyro.bias_correlation_time_s = 0",
+            "> 0",
+        ),
+        (
+            "user.toml:4:27:",
+            "[sensors.gyro]\nbias_correlation_time_s = -5.0\n",
+            "sensors.gyro.bias_correlation_time_s = -5",
+            "> 0",
+        ),
+        (
+            "user.toml:4:20:",
+            "[sensors.gyro]\nresolution_rad_s = 0.1\nrange_rad_s = 0.01\n",
+            "sensors.gyro.resolution_rad_s = 0.1",
+            "range_rad_s = 0.01",
+        ),
+        // The grade's resolution (1/131 deg/s) above an explicit range: located
+        // at the table that takes the preset.
+        (
+            "user.toml:3:",
+            "[sensors.gyro]\ngrade = \"consumer-mems\"\nrange_rad_s = 1e-4\n",
+            "sensors.gyro.resolution_rad_s = 0.000133",
+            "range_rad_s = 0.0001",
+        ),
+    ];
+    for (at, body, field, allowed) in cases {
+        let e = error(body);
+        assert!(e.starts_with(at), "{at}: {e}");
+        assert!(e.contains(field), "{field}: {e}");
+        assert!(e.contains(allowed), "{allowed}: {e}");
+    }
+}

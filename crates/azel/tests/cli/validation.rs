@@ -100,3 +100,39 @@ fn unreachable_design_target_is_located() {
         .code(2)
         .stderr_has("s.toml:5:10: control.targets");
 }
+
+/// Issue 11's bad sensor input at the command line: exit 2, the file and line,
+/// the field and what is allowed (the nearest grade for a misspelt one).
+#[test]
+fn bad_sensor_input_exit_2_with_line_and_allowed_range() {
+    let d = Dir::new();
+    let cases = [
+        (
+            "[sensors.gyro]\ngrade = \"fgo\"\n",
+            "s.toml:4:",
+            "did you mean `fog`?",
+        ),
+        (
+            "[sensors.gyro]\nangle_random_walk_deg_per_rt_hr = -0.1\n",
+            "s.toml:4:35: sensors.gyro.angle_random_walk_deg_per_rt_hr = -0.1",
+            ">= 0",
+        ),
+        (
+            "[sensors.gyro]\nbias_correlation_time_s = 0\n",
+            "s.toml:4:27: sensors.gyro.bias_correlation_time_s = 0",
+            "> 0",
+        ),
+        (
+            "[sensors.gyro]\nresolution_rad_s = 0.1\nrange_rad_s = 0.01\n",
+            "s.toml:4:20: sensors.gyro.resolution_rad_s = 0.1",
+            "range_rad_s = 0.01",
+        ),
+    ];
+    for (body, at, allowed) in cases {
+        d.write("s.toml", &format!("{HEAD}{body}"));
+        d.azel(&["run", "s.toml", "--check"])
+            .code(2)
+            .stderr_has(at)
+            .stderr_has(allowed);
+    }
+}
