@@ -498,3 +498,32 @@ fn percentages_read_as_the_readme_writes_them() {
     assert_eq!(percent(0.849), "84.9 %");
     assert_eq!(percent(0.996), "99.6 %");
 }
+
+/// The README's closed form for each grade's angle random walk over a whole run:
+/// white rate noise of density `N` integrates to `E[phi^2] = N^2 t`, whose mean
+/// over `[0, T]` is `N^2 T / 2`; computed here from each scenario's own gyro
+/// (grade preset under explicit fields) and duration.
+#[test]
+fn the_grades_random_walk_is_the_readme_s_closed_form() {
+    let text = readme();
+    let walk = |name: &str| {
+        let s = azel_scenario::builtin(name)
+            .expect("built-in")
+            .load()
+            .expect("loads");
+        let n = s
+            .sensors
+            .gyro
+            .error_spec()
+            .to_si()
+            .white_noise_rad_s_per_rt_hz;
+        (1e3 * n * (s.duration_s / 2.0).sqrt(), s.duration_s)
+    };
+    let (c, t) = walk("fig10-inertial-lugre-consumer-mems");
+    let (m, _) = walk("fig10-inertial-lugre-tactical-mems");
+    let (f, _) = walk("fig10-inertial-lugre-fog");
+    let claim = format!(
+        "here {c:.3} / {m:.3} / {f:.3} mrad for the consumer MEMS /\ntactical MEMS / FOG gyro over {t:.0} s"
+    );
+    states(&text, &claim);
+}
