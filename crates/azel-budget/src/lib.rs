@@ -694,6 +694,13 @@ fn predict(
     let Some((entry, inputs)) = noise_input(s, linear) else {
         return;
     };
+    // A source present by its nonlinear part only (a tachometer's ripple, an
+    // encoder's interpolation error) has nothing to predict.
+    let silent =
+        |x: &GyroErrorInput| matches!(x, GyroErrorInput::White { variance } if *variance == 0.0);
+    if inputs.iter().all(silent) {
+        return;
+    }
     let f_n = 0.5 * s.simulation.control_rate_hz;
     for (i, a) in [&mut axes.azimuth, &mut axes.elevation]
         .into_iter()

@@ -149,3 +149,47 @@ fn a_jitter_spec_without_a_cutoff_is_refused() {
         .code(2)
         .stderr_has("control.specs.jitter_cutoff_hz");
 }
+
+/// `azel run --seed N` overrides `simulation.seed` and `summary.json` records it:
+/// the same seed gives the same noise, another seed other noise.
+#[test]
+fn run_seed_is_recorded_and_keys_the_noise() {
+    let d = Dir::new();
+    let file = short_scenario(&d);
+    let f = file.to_str().unwrap();
+    let rms = |out: &str, seed: &str| {
+        d.azel(&["run", f, "--seed", seed, "--out", out]).code(0);
+        let summary: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(d.path().join(out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(summary["seed"].as_u64(), Some(seed.parse().unwrap()));
+        summary["metrics"]["azimuth"]["rms_inertial_position_mrad"]
+            .as_f64()
+            .unwrap()
+    };
+    let a = rms("a", "42");
+    assert_eq!(a, rms("b", "42"));
+    assert_ne!(a, rms("c", "43"));
+}
+
+/// The budget's JSON gives the gyro quantization (the consumer MEMS preset's
+/// 1/131 deg/s) its linear prediction beside the simulated values.
+#[test]
+fn budget_json_predicts_the_gyro_quantization() {
+    let d = Dir::new();
+    let file = short_scenario(&d);
+    let r = d.azel(&["budget", file.to_str().unwrap(), "--json"]);
+    r.code(0);
+    let json: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let row = json["sources"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["source"] == "gyro quantization")
+        .expect("a gyro quantization row");
+    for axis in ["azimuth", "elevation"] {
+        assert!(row[axis]["rms_mrad"].is_number());
+        assert!(row[axis]["predicted_rms_mrad"].as_f64().unwrap() > 0.0);
+    }
+}
