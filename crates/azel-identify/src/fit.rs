@@ -24,6 +24,12 @@ pub(crate) trait Residuals {
     /// Residuals at `p` into `r` (length `m`) and, if asked, the Jacobian into
     /// `jac` (column-major, `m * n`).
     fn eval(&self, p: &[f64], r: &mut [f64], jac: Option<&mut [f64]>);
+    /// The Jacobian at `p` into `jac` given the residuals `r` there (already
+    /// computed: a problem whose residuals are expensive reuses them).
+    fn jacobian_given(&self, p: &[f64], r: &[f64], jac: &mut [f64]) {
+        let mut tmp = vec![0.0; r.len()];
+        self.eval(p, &mut tmp, Some(jac));
+    }
 }
 
 /// A fitted parameter vector with its covariance.
@@ -33,6 +39,9 @@ pub(crate) struct Fit {
     pub params: Vec<f64>,
     /// Standard error of each parameter (`INFINITY` where the data do not determine it).
     pub std_errors: Vec<f64>,
+    /// The covariance `s^2 (J^T J)^-1`, row-major `n x n` (`NAN` in the rows and
+    /// columns of parameters without a standard error).
+    pub covariance: Vec<f64>,
     /// Residual degrees of freedom `m - n`.
     pub dof: usize,
     /// Root mean square residual.
@@ -54,7 +63,7 @@ pub(crate) fn t_quantile(level: f64, dof: usize) -> f64 {
 }
 
 /// `s^2 (J^T J)^-1`'s diagonal square roots, from the Jacobian and the residuals.
-fn std_errors(jac: &DMatrix<f64>, ssr: f64) -> (Vec<f64>, usize) {
+fn std_errors(jac: &DMatrix<f64>, ssr: f64) -> (Vec<f64>, usize, Vec<f64>) {
     let (m, n) = jac.shape();
     let dof = m.saturating_sub(n);
     let s2 = if dof > 0 {
@@ -69,8 +78,9 @@ fn std_errors(jac: &DMatrix<f64>, ssr: f64) -> (Vec<f64>, usize) {
         .filter(|&j| jac.column(j).norm() > 1e-12 * cmax)
         .collect();
     let mut se = vec![f64::INFINITY; n];
+    let mut cov = vec![f64::NAN; n * n];
     if live.is_empty() || !jac.iter().all(|v| v.is_finite()) || !ssr.is_finite() {
-        return (se, dof);
+        return (se, dof, cov);
     }
     // Scale columns so the normal matrix is well conditioned before inverting.
     let mut js = DMatrix::zeros(m, live.len());
@@ -79,18 +89,21 @@ fn std_errors(jac: &DMatrix<f64>, ssr: f64) -> (Vec<f64>, usize) {
         js.set_column(c, &(jac.column(j) / norm));
     }
     let Some(svd) = (js.transpose() * &js).try_svd(true, true, f64::EPSILON, 10_000) else {
-        return (se, dof);
+        return (se, dof, cov);
     };
     let max_sv = svd.singular_values.max();
     if svd.singular_values.min() <= max_sv * 1e-12 {
-        return (se, dof);
+        return (se, dof, cov);
     }
     if let Ok(inv) = svd.pseudo_inverse(0.0) {
         for (c, &j) in live.iter().enumerate() {
             se[j] = (s2 * inv[(c, c)]).sqrt() / jac.column(j).norm();
+            for (e, &k) in live.iter().enumerate() {
+                cov[j * n + k] = s2 * inv[(c, e)] / (jac.column(j).norm() * jac.column(k).norm());
+            }
         }
     }
-    (se, dof)
+    (se, dof, cov)
 }
 
 /// Ordinary least squares `min |A x - b|`, `A` column-major `m x n`.
@@ -105,19 +118,23 @@ pub(crate) fn linear(a: &[f64], b: &[f64], n: usize) -> Fit {
         .unwrap_or_else(|| DVector::from_element(n, f64::NAN));
     let r = &am * &x - &bv;
     let ssr = r.norm_squared();
-    let (se, dof) = std_errors(&am, ssr);
+    let (se, dof, covariance) = std_errors(&am, ssr);
     Fit {
         params: x.iter().copied().collect(),
         std_errors: se,
+        covariance,
         dof,
         rms: (ssr / m.max(1) as f64).sqrt(),
     }
 }
 
-/// Adapter from [`Residuals`] to the crate's problem trait.
+/// Adapter from [`Residuals`] to the crate's problem trait. The crate asks for the
+/// residuals and then, at an accepted step, for the Jacobian at the same point:
+/// the last residuals are kept and handed to [`Residuals::jacobian_given`].
 struct Problem<'a, R: Residuals> {
     inner: &'a R,
     p: DVector<f64>,
+    last: std::cell::RefCell<Option<(Vec<f64>, Vec<f64>)>>,
 }
 
 impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
@@ -136,16 +153,23 @@ impl<R: Residuals> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
     fn residuals(&self) -> Option<DVector<f64>> {
         let mut r = vec![0.0; self.inner.len()];
         self.inner.eval(self.p.as_slice(), &mut r, None);
-        r.iter()
-            .all(|v| v.is_finite())
-            .then(|| DVector::from_vec(r))
+        let ok = r.iter().all(|v| v.is_finite());
+        *self.last.borrow_mut() = Some((self.p.as_slice().to_vec(), r.clone()));
+        ok.then(|| DVector::from_vec(r))
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
         let (m, n) = (self.inner.len(), self.p.len());
-        let mut r = vec![0.0; m];
         let mut j = vec![0.0; m * n];
-        self.inner.eval(self.p.as_slice(), &mut r, Some(&mut j));
+        match &*self.last.borrow() {
+            Some((p, r)) if p.as_slice() == self.p.as_slice() => {
+                self.inner.jacobian_given(self.p.as_slice(), r, &mut j);
+            }
+            _ => {
+                let mut r = vec![0.0; m];
+                self.inner.eval(self.p.as_slice(), &mut r, Some(&mut j));
+            }
+        }
         j.iter()
             .all(|v| v.is_finite())
             .then(|| DMatrix::from_vec(m, n, j))
@@ -171,6 +195,7 @@ pub(crate) fn levenberg_marquardt_with(
     let start = Problem {
         inner: problem,
         p: DVector::from_column_slice(p0),
+        last: std::cell::RefCell::new(None),
     };
     let mut lm = LevenbergMarquardt::new()
         .with_patience(200)
@@ -186,37 +211,71 @@ pub(crate) fn levenberg_marquardt_with(
     let mut j = vec![0.0; m * n];
     problem.eval(p.as_slice(), &mut r, Some(&mut j));
     let ssr: f64 = r.iter().map(|v| v * v).sum();
-    let (se, dof) = std_errors(&DMatrix::from_vec(m, n, j), ssr);
+    let (se, dof, covariance) = std_errors(&DMatrix::from_vec(m, n, j), ssr);
     Fit {
         params: p.iter().copied().collect(),
         std_errors: se,
+        covariance,
         dof,
         rms: (ssr / m.max(1) as f64).sqrt(),
     }
 }
 
+/// Parameters held fixed in a fit at estimates of their own: their residual
+/// Jacobian `J_theta` (column-major, `m x k`) and covariance `C_theta` (row-major `k x k`).
+pub(crate) struct Fixed<'a> {
+    /// `dr / d theta`, column-major `m x k`.
+    pub jacobian: &'a [f64],
+    /// `Cov(theta)`, row-major `k x k`.
+    pub covariance: &'a [f64],
+}
+
+/// A fit's covariance with the held parameters' error carried in.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Propagated {
+    /// Standard errors of the fitted parameters (`INFINITY` where singular).
+    pub std_errors: Vec<f64>,
+    /// Their covariance, row-major `n x n`.
+    pub covariance: Vec<f64>,
+    /// `Cov(p, theta) = G C_theta`, row-major `n x k` (empty without held parameters).
+    pub cross: Vec<f64>,
+}
+
 /// Standard errors robust to serially correlated residuals (Newey & West 1987):
-/// `C = (J^T J)^-1 S (J^T J)^-1` with
+/// `C_NW = (J^T J)^-1 S (J^T J)^-1` with
 /// `S = sum_l w_l sum_i (g_i g_{i+l}^T + g_{i+l} g_i^T) / (1 + [l = 0])`, the scores
 /// `g_i = r_i J_i` (row `i` of the Jacobian), Bartlett weights `w_l = 1 - l / (L + 1)`
 /// for lags `l <= L` within each group of consecutive residuals (`groups`: `(start,
 /// end)` rows; residuals of different groups are independent). With white
 /// residuals it equals `s^2 (J^T J)^-1` on average; a residual that a slightly
 /// wrong fixed parameter makes smooth (correlated over many samples) widens it.
-pub(crate) fn newey_west_std_errors(
+///
+/// With `fixed`, the error of the held parameters propagated to first order (Gauss-Newton
+/// sensitivity of the optimum, Seber & Wild 1989, sec. 2.1): at the optimum
+/// `J_p^T r = 0`, so a change `d theta` moves the estimate by
+/// `G d theta`, `G = -(J_p^T J_p)^-1 J_p^T J_theta`, and
+/// `C = C_NW + G C_theta G^T` (the held estimates come from other data: independent
+/// of this fit's noise). Also `Cov(p, theta) = G C_theta`.
+pub(crate) fn newey_west_propagated(
     problem: &impl Residuals,
     p: &[f64],
     groups: &[(usize, usize)],
     lag: usize,
-) -> Vec<f64> {
+    fixed: Option<&Fixed<'_>>,
+) -> Propagated {
     let m = problem.len();
     let n = p.len();
     let mut r = vec![0.0; m];
     let mut j = vec![0.0; m * n];
     problem.eval(p, &mut r, Some(&mut j));
+    let singular = Propagated {
+        std_errors: vec![f64::INFINITY; n],
+        covariance: vec![f64::NAN; n * n],
+        cross: Vec::new(),
+    };
     let jm = DMatrix::from_vec(m, n, j);
     let Some(inv) = (jm.transpose() * &jm).try_inverse() else {
-        return vec![f64::INFINITY; n];
+        return singular;
     };
     let mut sm = DMatrix::<f64>::zeros(n, n);
     let g = |i: usize, c: usize| r[i] * jm[(i, c)];
@@ -239,8 +298,21 @@ pub(crate) fn newey_west_std_errors(
             }
         }
     }
-    let cov = &inv * sm * &inv;
-    (0..n)
+    let mut cov = &inv * sm * &inv;
+    let mut cross = Vec::new();
+    if let Some(f) = fixed {
+        let k = f.covariance.len().isqrt();
+        let jt = DMatrix::from_column_slice(m, k, f.jacobian);
+        let ct = DMatrix::from_row_slice(k, k, f.covariance);
+        let gm = -(&inv * (jm.transpose() * jt));
+        let gc = &gm * &ct;
+        cov += &gc * gm.transpose();
+        cross = (0..n)
+            .flat_map(|c| (0..k).map(move |e| (c, e)))
+            .map(|(c, e)| gc[(c, e)])
+            .collect();
+    }
+    let std_errors = (0..n)
         .map(|c| {
             let v = cov[(c, c)];
             if v.is_finite() && v >= 0.0 {
@@ -249,7 +321,15 @@ pub(crate) fn newey_west_std_errors(
                 f64::INFINITY
             }
         })
-        .collect()
+        .collect();
+    Propagated {
+        std_errors,
+        covariance: (0..n)
+            .flat_map(|c| (0..n).map(move |e| (c, e)))
+            .map(|(c, e)| cov[(c, e)])
+            .collect(),
+        cross,
+    }
 }
 
 #[cfg(test)]
@@ -315,6 +395,68 @@ mod tests {
         let fit = levenberg_marquardt(&Decay { t, y }, &[1.0, 0.1]);
         assert!((fit.params[0] - 3.0).abs() < 1e-9, "{:?}", fit.params);
         assert!((fit.params[1] - 0.7).abs() < 1e-9, "{:?}", fit.params);
+    }
+
+    /// `r_i = a x_i + theta z_i - y_i` with `theta` held at an estimate of
+    /// variance `v`: at lag 0 the Newey-West variance of `a` is White's,
+    /// `sum r_i^2 x_i^2 / (sum x_i^2)^2`, and the held parameter adds
+    /// `(sum x z / sum x^2)^2 v` (`a = (sum x y - theta sum x z) / sum x^2`).
+    struct Line {
+        x: Vec<f64>,
+        z: Vec<f64>,
+        y: Vec<f64>,
+        theta: f64,
+    }
+
+    impl Residuals for Line {
+        fn len(&self) -> usize {
+            self.x.len()
+        }
+        fn eval(&self, p: &[f64], r: &mut [f64], jac: Option<&mut [f64]>) {
+            for i in 0..self.x.len() {
+                r[i] = p[0] * self.x[i] + self.theta * self.z[i] - self.y[i];
+            }
+            if let Some(j) = jac {
+                j.copy_from_slice(&self.x);
+            }
+        }
+    }
+
+    #[test]
+    fn held_parameters_add_their_variance_through_the_sensitivity() {
+        let x: Vec<f64> = (0..40).map(|i| 1.0 + 0.1 * f64::from(i)).collect();
+        let z: Vec<f64> = x.iter().map(|x| (3.0 * x).sin() + 0.5).collect();
+        let y: Vec<f64> = (0..40)
+            .map(|i| 2.0 * x[i] + 0.7 * z[i] + 0.01 * (i as f64 * 1.7).cos())
+            .collect();
+        let line = Line {
+            x: x.clone(),
+            z: z.clone(),
+            y: y.clone(),
+            theta: 0.7,
+        };
+        let sxx: f64 = x.iter().map(|v| v * v).sum();
+        let sxz: f64 = x.iter().zip(&z).map(|(a, b)| a * b).sum();
+        let sxy: f64 = x.iter().zip(&y).map(|(a, b)| a * b).sum();
+        let a = (sxy - 0.7 * sxz) / sxx;
+        let white: f64 = (0..40)
+            .map(|i| (a * x[i] + 0.7 * z[i] - y[i]).powi(2) * x[i] * x[i])
+            .sum::<f64>()
+            / (sxx * sxx);
+        let v = 4e-4;
+        let held = Fixed {
+            jacobian: &z,
+            covariance: &[v],
+        };
+        let p = newey_west_propagated(&line, &[a], &[(0, 40)], 0, Some(&held));
+        let expected = white + (sxz / sxx).powi(2) * v;
+        assert!(
+            (p.covariance[0] / expected - 1.0).abs() < 1e-10,
+            "{p:?} vs {expected}"
+        );
+        assert!((p.cross[0] - (-sxz / sxx * v)).abs() < 1e-12, "{p:?}");
+        let alone = newey_west_propagated(&line, &[a], &[(0, 40)], 0, None);
+        assert!((alone.std_errors[0] / white.sqrt() - 1.0).abs() < 1e-10);
     }
 
     #[test]

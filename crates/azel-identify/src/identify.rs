@@ -15,7 +15,8 @@
 //!    moving samples of one sign whose drive torque reached 0.9 of the breakaway
 //!    torque in that direction (presliding wiggles never do).
 //! 2. *Breakaway* (detection): where the axis starts to move after 0.2 s at rest
-//!    under a ramping command (no jump in the last 0.1 s). The torque there
+//!    under a ramping command (no jump in the last 0.1 s); under LuGre, moving
+//!    means above 1 mrad/s at least (presliding creep is slower). The torque there
 //!    starts the fits; it reads `F_s` late (the rate leaves the noise some
 //!    milliseconds after the onset) and, under LuGre, low (presliding creep
 //!    slips the axis below `F_s`).
@@ -43,7 +44,10 @@
 //!    ([`InertiaSplit`]).
 //! 5. *`F_s` by the model's own dynamics*, with step 4's values: static law, the
 //!    onset of each breakaway that best reproduces the logged rate
-//!    (module `breakaway`); LuGre, `F_s+-`, `sigma_0`, `sigma_1` and `B+-` by
+//!    (module `breakaway`), located twice: step 4's first `B` was fitted at the
+//!    detected (late, high) `F_s`, its Stribeck drop too steep, and the onsets it
+//!    locates late (+0.09 % on 20 random plants); step 4 at the located `F_s`
+//!    gives the `B` of the second location; LuGre, `F_s+-`, `sigma_0`, `sigma_1` and `B+-` by
 //!    output error on the breakaway ramps and the presliding stretches
 //!    (module `lugre`). Step 4 runs again at the new `F_s` (its `J`, `F_c`, `F_v`
 //!    are reported; under LuGre, `B` is the output error's).
@@ -432,7 +436,15 @@ fn identify_axis(
     let thr = (6.0 * noise).max(1e-4);
 
     // 2. Breakaways (detected; refined in step 4).
-    let mut breakaways = find_breakaways(&data, thr, opts.model == Model::Static);
+    // Under LuGre a ramp's presliding creep (`d tau/dt / sigma_0`, 6e-5 rad/s for
+    // 60 N m/s on 1e6 N m/rad) passes a noise-free log's 1e-4 rad/s floor long
+    // before breakaway, so nothing would look at rest before it: motion from rest
+    // is counted from 1 mrad/s there (the breakaway only starts the output error).
+    let thr_breakaway = match opts.model {
+        Model::Static => thr,
+        Model::Lugre => thr.max(1e-3),
+    };
+    let mut breakaways = find_breakaways(&data, thr_breakaway, opts.model == Model::Static);
     let lvl = opts.confidence;
     let mut fs_detected = [0.0; 2];
     for (i, sign) in [1.0, -1.0].into_iter().enumerate() {
@@ -513,27 +525,47 @@ fn identify_axis(
     );
     let (fs_est, sigma) = match opts.model {
         Model::Static => {
-            let mut onsets = [Vec::new(), Vec::new()];
-            for b in &mut breakaways {
-                let sign = b.torque_nm.signum();
-                let d = &data[b.log_index];
-                let ln_b_se = f0.std_errors[if sign > 0.0 { 3 } else { 6 }];
-                let located = breakaway::locate(&plant0, axis, d, b.detected, sign, ln_b_se, lvl);
-                if let Some(o) = located {
-                    b.t_s = d.t[o.index];
-                    b.torque_nm = o.torque_nm;
-                    onsets[usize::from(sign < 0.0)].push(o);
+            // Twice: the first sliding fit's B was fitted at the detected F_s (late,
+            // high), so its Stribeck drop `(F_s - F_c) B` is too steep and the onsets
+            // it locates come late; the sliding fit at the located F_s gives the B
+            // the second location uses.
+            let locate_all = |plant: &PlatformParams, f: &fit::Fit, bs: &mut [Breakaway]| {
+                let mut onsets = [Vec::new(), Vec::new()];
+                for b in bs.iter_mut() {
+                    let sign = b.torque_nm.signum();
+                    let d = &data[b.log_index];
+                    let ln_b_se = f.std_errors[if sign > 0.0 { 3 } else { 6 }];
+                    let located = breakaway::locate(plant, axis, d, b.detected, sign, ln_b_se, lvl);
+                    if let Some(o) = located {
+                        b.t_s = d.t[o.index];
+                        b.torque_nm = o.torque_nm;
+                        onsets[usize::from(sign < 0.0)].push(o);
+                    }
                 }
-            }
-            let fs_est = [0, 1].map(|i| {
-                breakaway::combine(&onsets[i], lvl).unwrap_or(Estimate::from_se(
-                    fs_detected[i],
-                    f64::INFINITY,
-                    0,
-                    lvl,
-                ))
-            });
-            (fs_est, None)
+                [0, 1].map(|i| {
+                    breakaway::combine(&onsets[i], lvl).unwrap_or(Estimate::from_se(
+                        fs_detected[i],
+                        f64::INFINITY,
+                        0,
+                        lvl,
+                    ))
+                })
+            };
+            let detected = breakaways.clone();
+            let first = locate_all(&plant0, &f0, &mut breakaways);
+            let fs1 = [first[0].value, first[1].value];
+            let (_, f1, split1) = sliding_fit(&data, axis, thr, fs1, &init, 0.0)?;
+            let plant1 = axis_plant(
+                &opts.nominal,
+                axis,
+                at_elevation_rad,
+                &f1.params,
+                fs1,
+                None,
+                split1.mean_sin2,
+            );
+            breakaways = detected;
+            (locate_all(&plant1, &f1, &mut breakaways), None)
         }
         Model::Lugre => {
             let (fs_est, s0, s1, b, samples) = lugre_fit(
@@ -542,7 +574,7 @@ fn identify_axis(
                 thr,
                 &plant0,
                 fs_detected,
-                &f0.params,
+                &f0,
                 &breakaways,
                 lvl,
             )?;
@@ -848,11 +880,22 @@ fn lugre_fit(
     thr: f64,
     plant: &PlatformParams,
     fs: [f64; 2],
-    sliding: &[f64],
+    sliding_fit: &fit::Fit,
     breakaways: &[Breakaway],
     level: f64,
 ) -> Result<LugreFit, IdentifyError> {
+    let sliding = &sliding_fit.params;
     let j = sliding[0];
+    // The held values' covariance (module `lugre`, `HELD`), when the sliding fit
+    // gives all of it.
+    let n0 = sliding.len();
+    let mut held = [0.0; 25];
+    for (a, &ia) in lugre::HELD.iter().enumerate() {
+        for (b, &ib) in lugre::HELD.iter().enumerate() {
+            held[a * 5 + b] = sliding_fit.covariance[ia * n0 + ib];
+        }
+    }
+    let held_covariance = held.iter().all(|v| v.is_finite()).then_some(held);
     let stretches = lugre_stretches(data, thr, fs, breakaways);
     let presliding_samples: usize = stretches
         .iter()
@@ -872,6 +915,7 @@ fn lugre_fit(
         axis,
         plant: *plant,
         inertia_kg_m2: j,
+        held_covariance,
     };
     let fc = [sliding[2], sliding[5]];
     let excess = |i: usize| (fs[i] - fc[i]).max(0.02 * fs[i]).ln();
@@ -888,20 +932,23 @@ fn lugre_fit(
     p0[3] = b;
     p0[0] = problem.scan_fs(&p0, 0);
     p0[1] = problem.scan_fs(&p0, 1);
-    let f = problem.fit(&p0);
-    // F_s = F_c + exp(q): the interval of exp(q) shifted by F_c (whose own
-    // uncertainty, a fraction of a percent, is left out).
+    let lugre::LugreFit { fit: f, cross } = problem.fit(&p0);
+    // F_s = F_c + exp(q): Var F_s = e^2q Var q + Var F_c + 2 e^q Cov(q, F_c), with
+    // Var q carrying the held values' error and Cov(q, F_c) = (G C_theta)_{q, F_c}
+    // (fit::newey_west_propagated). F_c is HELD's 2 (positive) and 4 (negative).
     let fs_est = |i: usize| {
-        let e = Estimate::from_ln_se(f.params[i], f.std_errors[i], f.dof, level);
-        let value = fc[i] + e.value;
-        let low = e.low.map(|l| fc[i] + l);
-        let high = e.high.map(|h| fc[i] + h);
+        let e = f.params[i].exp();
+        let value = fc[i] + e;
+        let ih = 2 + 2 * i;
+        let (var_fc, cov_q_fc) = match held_covariance {
+            Some(c) => (c[ih * 5 + ih], cross[i * 5 + ih]),
+            None => (0.0, 0.0),
+        };
+        let var = e * e * f.std_errors[i].powi(2) + var_fc + 2.0 * e * cov_q_fc;
+        let est = Estimate::from_se(value, var.max(0.0).sqrt(), f.dof, level);
         Estimate {
-            value,
-            low,
-            high,
-            excited: low.zip(high).is_some_and(|(l, h)| h - l < value),
-            ..e
+            excited: est.low.zip(est.high).is_some_and(|(l, h)| h - l < value),
+            ..est
         }
     };
     let ln_est = |i: usize| Estimate::from_ln_se(f.params[i], f.std_errors[i], f.dof, level);

@@ -9,7 +9,8 @@
 //!   the integrated equation of motion, with confidence intervals (`s^2 (J^T J)^-1`, Student t);
 //!   `F_s` (and LuGre's `sigma_0`, `sigma_1`, `B`) by the model's own dynamics re-simulated
 //!   along the logged commands (internal modules `breakaway`, `lugre`, `model`), LuGre's
-//!   intervals by Newey-West (correlated residuals); the azimuth inertia split into
+//!   intervals by Newey-West (correlated residuals) with the error of the `J`, `F_c`,
+//!   `F_v` it holds propagated; the azimuth inertia split into
 //!   eq. (2)'s parts where the logs' elevation varies;
 //! - [`quality`]: the identified plant re-simulated against each log (NRMSE);
 //! - [`output`]: the `[plant]` fragment, the JSON and the figure data;

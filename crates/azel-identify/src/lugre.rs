@@ -20,8 +20,12 @@
 //! simulated from rest with relaxed bristles ([`crate::model`]: azel's integrator,
 //! the same law (16)); the residuals are `v_sim - v_log` at every sample.
 //! Levenberg-Marquardt (the `levenberg-marquardt` crate) minimises their sum of
-//! squares, with forward-difference Jacobians; the covariance is
-//! `s^2 (J^T J)^-1` at the optimum (white rate noise: the tachometer's).
+//! squares, with forward-difference Jacobians (a column of one direction's `F_s`
+//! or `B` re-simulates only the stretches that move that way). The covariance is
+//! Newey-West's (correlated residuals) with the error of the held `J`, `F_c+-`,
+//! `F_v+-` (the sliding fit's covariance) carried in to first order
+//! ([`fit::newey_west_propagated`]); `F_s = F_c + exp(q)` takes `F_c`'s variance
+//! and its covariance with `q` too.
 //!
 //! **Start.** `F_s` from the detected breakaways (low, as said); `sigma_0` from a
 //! logarithmic scan from 10^3 to 10^9 N m/rad (13 points) on the presliding
@@ -59,11 +63,164 @@ pub(crate) struct OutputError<'a, 'b> {
     pub plant: PlatformParams,
     /// `J` of the axis (for the scan's damping).
     pub inertia_kg_m2: f64,
+    /// The covariance of the held sliding-fit values [`HELD`] (row-major 5 x 5),
+    /// when the sliding fit gives it: propagated into this fit's intervals.
+    pub held_covariance: Option<[f64; 25]>,
+}
+
+/// The sliding fit's values the output error holds, in this order:
+/// `J`, `F_v+`, `F_c+`, `F_v-`, `F_c-` (their indices in the sliding fit's
+/// parameter vector: 0, 1, 2, 4, 5).
+pub(crate) const HELD: [usize; 5] = [0, 1, 2, 4, 5];
+
+/// The output-error fit: the estimate (its covariance with the held values'
+/// error carried in) and `Cov(p, theta)` with the held values, row-major `6 x 5`
+/// (zero for a parameter held at its start).
+pub(crate) struct LugreFit {
+    pub fit: Fit,
+    pub cross: Vec<f64>,
 }
 
 impl OutputError<'_, '_> {
     fn plant_at(&self, p: &[f64]) -> PlatformParams {
+        self.plant_from(self.plant, p)
+    }
+
+    /// The plant with held value `k` ([`HELD`]'s order) changed by `h`.
+    fn held_plant(&self, k: usize, h: f64) -> PlatformParams {
         let mut q = self.plant;
+        if k == 0 {
+            // J_psi = I_zz1 + I_zz2 + (I_xx2 - I_zz2) sin^2 theta: one more I_zz1 is one
+            // more J at every elevation.
+            if self.axis == 0 {
+                q.inertia.izz1_kg_m2 += h;
+            } else {
+                q.inertia.iyy2_kg_m2 += h;
+            }
+            return q;
+        }
+        let ax = if self.axis == 0 {
+            &mut q.azimuth
+        } else {
+            &mut q.elevation
+        };
+        let side = if k <= 2 {
+            &mut ax.friction.positive
+        } else {
+            &mut ax.friction.negative
+        };
+        if k % 2 == 1 {
+            side.viscous_nm_s_per_rad += h;
+        } else {
+            side.coulomb_nm += h;
+        }
+        q
+    }
+
+    /// The held value `k` ([`HELD`]'s order) in the plant.
+    fn held_value(&self, k: usize) -> f64 {
+        let ax = self.plant.axes()[self.axis];
+        match k {
+            0 => self.inertia_kg_m2,
+            1 => ax.friction.positive.viscous_nm_s_per_rad,
+            2 => ax.friction.positive.coulomb_nm,
+            3 => ax.friction.negative.viscous_nm_s_per_rad,
+            _ => ax.friction.negative.coulomb_nm,
+        }
+    }
+
+    /// `dr / d theta` at `p` by forward differences (relative step 1e-4),
+    /// column-major `m x 5` ([`HELD`]'s order).
+    fn held_jacobian(&self, p: &[f64]) -> Vec<f64> {
+        let m = self.len();
+        let mut r0 = vec![0.0; m];
+        self.residuals_on(self.plant_at(p), &mut r0);
+        let visits = self.visits(&r0);
+        let mut j = vec![0.0; m * HELD.len()];
+        for k in 0..HELD.len() {
+            let h = 1e-4 * self.held_value(k).abs().max(1e-3);
+            let col = &mut j[k * m..(k + 1) * m];
+            let side = match k {
+                0 => None,
+                1 | 2 => Some(0),
+                _ => Some(1),
+            };
+            let plant = self.plant_from(self.held_plant(k, h), p);
+            self.residuals_where(plant, col, &r0, &visits, side);
+            for (c, r) in col.iter_mut().zip(&r0) {
+                *c = (*c - r) / h;
+            }
+        }
+        j
+    }
+
+    /// Which directions (`[positive, negative]`) each stretch's simulated rate
+    /// takes at the samples, from its residuals `r` (`v_sim = r + v_log`; a
+    /// diverged stretch counts as both).
+    fn visits(&self, r: &[f64]) -> Vec<[bool; 2]> {
+        let mut out = Vec::with_capacity(self.stretches.len());
+        let mut o = 0;
+        for s in self.stretches {
+            let d = &self.data[s.log];
+            let n = s.to - s.from;
+            let mut v = [false; 2];
+            for (ri, vl) in r[o..o + n].iter().zip(&d.v[s.from..s.to]) {
+                let vs = ri + vl;
+                if ri.abs() >= 1e3 || !vs.is_finite() {
+                    v = [true; 2];
+                    break;
+                }
+                v[0] |= vs > 0.0;
+                v[1] |= vs < 0.0;
+            }
+            out.push(v);
+            o += n;
+        }
+        out
+    }
+
+    /// The residuals of `plant` into `r`, simulating only the stretches that
+    /// take direction `side` (`0` positive, `1` negative; `None`: all) and copying
+    /// the others from `base`. A parameter of one direction's friction (its
+    /// `F_s`, `B`, `F_c`, `F_v`) does not act on a stretch that never moves that
+    /// way: at `v = 0` LuGre's friction `sigma_0 z + sigma_1 dz/dt + F_v v` with
+    /// `dz/dt = v - sigma_0 |v| z / g(v)` does not depend on `g` or `F_v`.
+    fn residuals_where(
+        &self,
+        plant: PlatformParams,
+        r: &mut [f64],
+        base: &[f64],
+        visits: &[[bool; 2]],
+        side: Option<usize>,
+    ) {
+        let mut o = 0;
+        for (s, v) in self.stretches.iter().zip(visits) {
+            let n = s.to - s.from;
+            let out = &mut r[o..o + n];
+            if side.is_some_and(|k| !v[k]) {
+                out.copy_from_slice(&base[o..o + n]);
+            } else {
+                self.stretch_residuals(&plant, s, out);
+            }
+            o += n;
+        }
+    }
+
+    /// One stretch's residuals `v_sim - v_log` into `out` (a non-finite one: 1e3).
+    fn stretch_residuals(&self, plant: &PlatformParams, s: &Stretch, out: &mut [f64]) {
+        let d = &self.data[s.log];
+        model::simulate_rate(plant, self.axis, d, s.from, s.to, Start::REST, out);
+        for (v, log) in out.iter_mut().zip(&d.v[s.from..s.to]) {
+            *v -= log;
+            if !v.is_finite() {
+                *v = 1e3;
+            }
+        }
+    }
+
+    /// `base` with the fitted parameters `p`.
+    fn plant_from(&self, base: PlatformParams, p: &[f64]) -> PlatformParams {
+        let mut q = base;
         let ax = if self.axis == 0 {
             &mut q.azimuth
         } else {
@@ -83,19 +240,15 @@ impl OutputError<'_, '_> {
     }
 
     fn residuals(&self, p: &[f64], r: &mut [f64]) {
-        let plant = self.plant_at(p);
+        self.residuals_on(self.plant_at(p), r);
+    }
+
+    /// The residuals of `plant` (all its parameters set).
+    fn residuals_on(&self, plant: PlatformParams, r: &mut [f64]) {
         let mut o = 0;
         for s in self.stretches {
-            let d = &self.data[s.log];
             let n = s.to - s.from;
-            let out = &mut r[o..o + n];
-            model::simulate_rate(&plant, self.axis, d, s.from, s.to, Start::REST, out);
-            for (v, log) in out.iter_mut().zip(&d.v[s.from..s.to]) {
-                *v -= log;
-                if !v.is_finite() {
-                    *v = 1e3;
-                }
-            }
+            self.stretch_residuals(&plant, s, &mut r[o..o + n]);
             o += n;
         }
     }
@@ -164,15 +317,15 @@ impl OutputError<'_, '_> {
     /// for its ramps to show, or too few of them) leaves its `B` undetermined and
     /// the fit singular: that direction's `F_s` and `B` are then held at their
     /// starting values (`p0`: the scan's) and reported without an interval.
-    pub fn fit(&self, p0: &[f64]) -> Fit {
+    pub fn fit(&self, p0: &[f64]) -> LugreFit {
         let all: Vec<usize> = (0..p0.len()).collect();
         let f = self.fit_free(p0, &all);
         // Run off: F_s - F_c shrunk twentyfold, or B at the edge of its range (a
         // singular fit leaves every standard error infinite, so the values tell).
         let degenerate = |i: usize| {
-            !f.params[i].is_finite()
-                || f.params[i] < p0[i] - 3.0
-                || !(0.1..13.9).contains(&f.params[4 + i])
+            !f.fit.params[i].is_finite()
+                || f.fit.params[i] < p0[i] - 3.0
+                || !(0.1..13.9).contains(&f.fit.params[4 + i])
         };
         let free: Vec<usize> = all
             .iter()
@@ -186,8 +339,10 @@ impl OutputError<'_, '_> {
         }
     }
 
-    /// Levenberg-Marquardt over the parameters `free`, the others held at `p0`.
-    fn fit_free(&self, p0: &[f64], free: &[usize]) -> Fit {
+    /// Levenberg-Marquardt over the parameters `free`, the others held at `p0`;
+    /// the Newey-West covariance with the held sliding-fit values' error propagated
+    /// ([`fit::newey_west_propagated`]).
+    fn fit_free(&self, p0: &[f64], free: &[usize]) -> LugreFit {
         let sub = Subset {
             inner: self,
             full: p0.to_vec(),
@@ -203,17 +358,45 @@ impl OutputError<'_, '_> {
             groups.push((o, o + s.to - s.from));
             o += s.to - s.from;
         }
-        let se = fit::newey_west_std_errors(&sub, &g.params, &groups, NEWEY_WEST_LAG);
-        let mut params = p0.to_vec();
-        let mut std_errors = vec![f64::INFINITY; p0.len()];
+        let mut full = p0.to_vec();
         for (k, &c) in free.iter().enumerate() {
-            params[c] = g.params[k];
-            std_errors[c] = se[k];
+            full[c] = g.params[k];
         }
-        Fit {
-            params,
-            std_errors,
-            ..g
+        let held_jac = self.held_covariance.map(|_| self.held_jacobian(&full));
+        let fixed = self
+            .held_covariance
+            .as_ref()
+            .zip(held_jac.as_deref())
+            .map(|(c, j)| fit::Fixed {
+                jacobian: j,
+                covariance: c,
+            });
+        let prop =
+            fit::newey_west_propagated(&sub, &g.params, &groups, NEWEY_WEST_LAG, fixed.as_ref());
+        let n = p0.len();
+        let k_held = HELD.len();
+        let mut std_errors = vec![f64::INFINITY; n];
+        let mut covariance = vec![f64::NAN; n * n];
+        let mut cross = vec![0.0; n * k_held];
+        let nf = free.len();
+        for (a, &c) in free.iter().enumerate() {
+            std_errors[c] = prop.std_errors[a];
+            for (b, &e) in free.iter().enumerate() {
+                covariance[c * n + e] = prop.covariance[a * nf + b];
+            }
+            if !prop.cross.is_empty() {
+                cross[c * k_held..(c + 1) * k_held]
+                    .copy_from_slice(&prop.cross[a * k_held..(a + 1) * k_held]);
+            }
+        }
+        LugreFit {
+            fit: Fit {
+                params: full,
+                std_errors,
+                covariance,
+                ..g
+            },
+            cross,
         }
     }
 }
@@ -231,25 +414,46 @@ impl Residuals for Subset<'_, '_, '_> {
     }
 
     fn eval(&self, p: &[f64], r: &mut [f64], jac: Option<&mut [f64]>) {
+        self.inner.residuals(&self.full_params(p), r);
+        if let Some(j) = jac {
+            self.jacobian_given(p, r, j);
+        }
+    }
+
+    /// Forward differences (the parameters are logarithms, so one absolute step
+    /// is a relative one); a column of one direction's `F_s` or `B` re-simulates
+    /// only the stretches that move that way ([`OutputError::residuals_where`]).
+    fn jacobian_given(&self, p: &[f64], r: &[f64], j: &mut [f64]) {
+        let m = r.len();
+        let visits = self.inner.visits(r);
+        let mut q = self.full_params(p);
+        for (k, &c) in self.free.iter().enumerate() {
+            let h = 1e-4;
+            q[c] += h;
+            let side = match c {
+                0 | 4 => Some(0),
+                1 | 5 => Some(1),
+                _ => None,
+            };
+            let col = &mut j[k * m..(k + 1) * m];
+            self.inner
+                .residuals_where(self.inner.plant_at(&q), col, r, &visits, side);
+            q[c] -= h;
+            for (x, r) in col.iter_mut().zip(r) {
+                *x = (*x - r) / h;
+            }
+        }
+    }
+}
+
+impl Subset<'_, '_, '_> {
+    /// The full parameter vector with the free ones from `p`.
+    fn full_params(&self, p: &[f64]) -> Vec<f64> {
         let mut q = self.full.clone();
         for (k, &c) in self.free.iter().enumerate() {
             q[c] = p[k];
         }
-        self.inner.residuals(&q, r);
-        let Some(j) = jac else { return };
-        let m = r.len();
-        let mut rh = vec![0.0; m];
-        for (k, &c) in self.free.iter().enumerate() {
-            // Forward differences; the parameters are logarithms, so one
-            // absolute step is a relative one.
-            let h = 1e-4;
-            q[c] += h;
-            self.inner.residuals(&q, &mut rh);
-            q[c] -= h;
-            for i in 0..m {
-                j[k * m + i] = (rh[i] - r[i]) / h;
-            }
-        }
+        q
     }
 }
 

@@ -126,6 +126,15 @@ fn twenty_random_plants(friction: FrictionModel, model: Model) -> Coverage {
                 cov.count("coulomb", &s.coulomb_nm, ts.coulomb_nm);
                 cov.count("viscous", &s.viscous_nm_s_per_rad, ts.viscous_nm_s_per_rad);
                 cov.count("static", &s.static_nm, ts.static_nm);
+                if s.static_nm.covers(ts.static_nm) == Some(false) {
+                    println!(
+                        "{ctx}: F_s {:.5} [{:.5}, {:.5}] misses {:.5}",
+                        s.static_nm.value,
+                        s.static_nm.low.unwrap_or(f64::NAN),
+                        s.static_nm.high.unwrap_or(f64::NAN),
+                        ts.static_nm
+                    );
+                }
                 fs_bias.0 += s.static_nm.value / ts.static_nm - 1.0;
                 fs_bias.1 += s
                     .static_nm
@@ -142,6 +151,15 @@ fn twenty_random_plants(friction: FrictionModel, model: Model) -> Coverage {
                         ts.stribeck_s_per_rad
                     );
                     cov.count("stribeck", &s.stribeck_s_per_rad, ts.stribeck_s_per_rad);
+                    if s.stribeck_s_per_rad.covers(ts.stribeck_s_per_rad) == Some(false) {
+                        println!(
+                            "{ctx}: B {:.1} [{:.1}, {:.1}] misses {:.1}",
+                            s.stribeck_s_per_rad.value,
+                            s.stribeck_s_per_rad.low.unwrap_or(f64::NAN),
+                            s.stribeck_s_per_rad.high.unwrap_or(f64::NAN),
+                            ts.stribeck_s_per_rad
+                        );
+                    }
                 }
             }
             if model == Model::Lugre {
@@ -204,13 +222,13 @@ fn twenty_random_plants(friction: FrictionModel, model: Model) -> Coverage {
 #[test]
 fn twenty_random_static_plants_are_identified_within_tolerance() {
     let cov = twenty_random_plants(FrictionModel::Static, Model::Static);
-    // The regression intervals (J, F_c, F_v) cover at about their rate: at least
-    // 80 % over these draws (95 % nominal; the binomial spread of ~40-80 draws and
-    // the model error of the trapezoid friction integral are allowed for). F_s's
-    // covers about 75 %: the located onsets read F_s +0.09 % high on average (under
-    // one sample's torque step), a bias its interval does not hold; printed.
+    // The intervals cover at about their rate: at least 80 % over these draws (95 %
+    // nominal; the binomial spread of ~40-80 draws and the model error of the
+    // trapezoid friction integral are allowed for). Measured: J 100 %, F_c 91 %,
+    // F_v 95 %, F_s 94 % (mean error -0.02 %; located once only, with the B fitted
+    // at the late detected F_s, it read +0.09 % and covered 76 %), B 89 %.
     for (name, hit, n) in &cov.rows {
-        if ["inertia", "coulomb", "viscous"].contains(name) {
+        if ["inertia", "coulomb", "viscous", "static", "stribeck"].contains(name) {
             assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
         }
     }
@@ -219,16 +237,13 @@ fn twenty_random_static_plants_are_identified_within_tolerance() {
 #[test]
 fn twenty_random_lugre_plants_are_identified_within_tolerance() {
     let cov = twenty_random_plants(FrictionModel::Lugre, Model::Lugre);
-    // J, F_c, F_v (sliding fit) and sigma_0, sigma_1 (output error, Newey-West)
-    // cover at about their rate. F_s and B of the output-error fit under-cover
-    // (about 50 % and 40 % on these draws): their Newey-West errors count the
-    // residuals' correlation but not the error of the sliding fit's J, F_c, F_v,
-    // which the fit holds fixed (not yet propagated: the likely cause, since the
-    // slip after breakaway is most sensitive to them); printed, not asserted.
+    // Every interval covers at about its rate (at least 80 % of these draws, as
+    // above). Measured: J 88 %, F_c 96 %, F_v 96 %, F_s 96 %, B 95 %, sigma_0 98 %,
+    // sigma_1 95 %. F_s and B covered 53 % and 42 % while the output error's
+    // intervals left out the error of the J, F_c, F_v it holds (now propagated:
+    // `fit::newey_west_propagated`).
     for (name, hit, n) in &cov.rows {
-        if ["inertia", "coulomb", "viscous", "sigma0", "sigma1"].contains(name) {
-            assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
-        }
+        assert!(*hit as f64 >= 0.8 * *n as f64, "{name} coverage {hit}/{n}");
     }
 }
 
