@@ -413,8 +413,8 @@ mod tests {
             self.x.len()
         }
         fn eval(&self, p: &[f64], r: &mut [f64], jac: Option<&mut [f64]>) {
-            for i in 0..self.x.len() {
-                r[i] = p[0] * self.x[i] + self.theta * self.z[i] - self.y[i];
+            for (i, ri) in r.iter_mut().enumerate() {
+                *ri = p[0] * self.x[i] + self.theta * self.z[i] - self.y[i];
             }
             if let Some(j) = jac {
                 j.copy_from_slice(&self.x);

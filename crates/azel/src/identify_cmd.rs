@@ -41,6 +41,12 @@ pub(crate) struct ExperimentArgs {
     /// Speed limit, rad/s.
     #[arg(long, value_name = "RAD_S", default_value_t = 1.0)]
     max_speed_rad_s: f64,
+    /// Elevation the experiment starts at, rad: the azimuth experiments run there
+    /// (the azimuth inertia of eq. (2) depends on it; log the azimuth at two
+    /// elevations or more to split it), the elevation experiments move about it
+    /// [default: the scenario's initial elevation, else 0].
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    elevation_rad: Option<f64>,
 }
 
 /// `azel identify` arguments.
@@ -110,7 +116,16 @@ fn create(dir: &Path) -> Result<(), Failure> {
 
 /// `azel experiment`.
 pub(crate) fn experiment(args: ExperimentArgs) -> Result<Status, Failure> {
-    let (plant, start_rad) = nominal(args.scenario.as_deref())?;
+    let (plant, mut start_rad) = nominal(args.scenario.as_deref())?;
+    if let Some(el) = args.elevation_rad {
+        if !(el.is_finite() && el.abs() < std::f64::consts::FRAC_PI_2) {
+            return Err(Failure::BadInput(format!(
+                "--elevation-rad: {el} is not allowed (allowed: a finite elevation with \
+                 |theta| < pi/2 rad)"
+            )));
+        }
+        start_rad[1] = el;
+    }
     let rig = Rig {
         plant,
         start_rad,
@@ -163,9 +178,10 @@ pub(crate) fn experiment(args: ExperimentArgs) -> Result<Status, Failure> {
     write(&csv, &e.to_csv())?;
     write(&toml, &e.scenario_toml(&rig))?;
     crate::outln!(
-        "{stem}: {:.1} s; predicted travel {:.4} rad, speed {:.3} rad/s on the nominal plant \
+        "{stem}: {:.1} s from elevation {} rad; predicted travel {:.4} rad, speed {:.3} rad/s on the nominal plant \
          ({:.4} rad, {:.3} rad/s with 70 % of its friction)\nwrote {} and {}",
         e.duration_s(),
+        rig.start_rad[1],
         e.predicted_travel_rad[0],
         e.predicted_speed_rad_s[0],
         e.predicted_travel_rad[1],
