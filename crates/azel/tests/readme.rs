@@ -329,6 +329,29 @@ fn every_readme_command_runs_and_every_number_is_what_it_computes() {
         "26 of 26 points with coherence >= 0.95",
     );
 
+    // The azimuth inertia split from the rehearsals at two elevations, against
+    // the plant they ran on (the guess, `fig10-inertial-static`'s).
+    let id_az = json(&dir.path().join("id-az/identify.json"));
+    let split = &id_az["axes"]["azimuth"]["inertia_split"];
+    assert_eq!(split["identifiable"], true, "{split}");
+    let truth = azel_scenario::builtin("fig10-inertial-static")
+        .expect("the built-in")
+        .load()
+        .expect("it loads")
+        .plant
+        .inertia;
+    let value = |k: &str| split[k]["value"].as_f64().unwrap_or(f64::NAN);
+    states(
+        &text,
+        &format!(
+            "gives I_zz1 + I_zz2 = {:.3} kg m^2 and I_xx2 - I_zz2 = {:.3} kg m^2 (the plant's\n{:.3} and {:.3}",
+            value("izz1_plus_izz2_kg_m2"),
+            value("ixx2_minus_izz2_kg_m2"),
+            truth.izz1_kg_m2 + truth.izz2_kg_m2,
+            truth.ixx2_kg_m2 - truth.izz2_kg_m2
+        ),
+    );
+
     // The robustness campaign: its table and the numbers of the text around it.
     let campaign = json(&dir.path().join("results/paper-robustness/summary.json"));
     for claim in campaign_claims(&campaign) {
