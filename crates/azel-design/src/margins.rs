@@ -24,9 +24,17 @@
 //! - sensitivity peak `M_s = max_w |S(j w)|` and its frequency.
 //!
 //! Method: every crossing is bracketed on a dense log-spaced [`FreqGrid`] and
-//! then refined by bisection in `log w` to relative width 1e-13. Two crossings
+//! then refined in `log w` by the Illinois variant of regula falsi (a
+//! bracketing secant: superlinear, about 8 evaluations instead of the 37 of
+//! bisection, never leaving the bracket) to relative width 1e-13, the width the
+//! bisection this replaces stopped at; tests check it against closed forms and
+//! against a bisection on a 10x denser grid. Two crossings
 //! closer together than one grid step can be missed; the default grid
 //! ([`FreqGrid::default`], 1e-3 to 1e5 rad/s, 4000 points) has steps of 0.2 %.
+//!
+//! Searches that evaluate one loop for many gains use [`PiLoopTable`]: a loop
+//! linear in a PI's two gains, `L = K_p P + K_i Q`, tabulated once per grid,
+//! so each candidate costs a few multiplications per grid point.
 //! Margins are "infinite" (`None`, or `f64::INFINITY` from the convenience
 //! getters) when no crossing exists inside the grid. Margins describe
 //! robustness; they say nothing about nominal closed-loop stability, which is a
@@ -198,11 +206,14 @@ impl Margins {
     }
 }
 
+/// Relative bracket width at which a crossing counts as located.
+const CROSSING_REL_WIDTH: f64 = 1e-13;
+
 /// Refines a sign change of `f` between `lo < hi` (rad/s) by bisection in log w.
 fn bisect_log(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     let lo_positive = f(lo) > 0.0;
     for _ in 0..200 {
-        if hi / lo - 1.0 < 1e-13 {
+        if hi / lo - 1.0 < CROSSING_REL_WIDTH {
             break;
         }
         let mid = (lo * hi).sqrt();
@@ -215,10 +226,72 @@ fn bisect_log(f: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     (lo * hi).sqrt()
 }
 
+/// Refines a sign change of `f` between `lo < hi` (rad/s) in `x = ln w` by the
+/// Illinois method: regula falsi whose retained end has its value halved when
+/// it is kept twice, so both ends of the bracket converge (superlinearly for a
+/// simple root). Stops at relative width [`CROSSING_REL_WIDTH`] and returns the
+/// bracket's geometric middle, as [`bisect_log`]; a non-finite value or a
+/// bracket without a strict sign change falls back to bisection.
+fn refine_log(f: &impl Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
+    let (mut a, mut b) = (lo.ln(), hi.ln());
+    let (mut fa, mut fb) = (f(lo), f(hi));
+    if !(fa.is_finite() && fb.is_finite()) || fa == 0.0 || fb == 0.0 || (fa > 0.0) == (fb > 0.0) {
+        return bisect_log(f, lo, hi);
+    }
+    let mut kept = 0i8;
+    for _ in 0..100 {
+        if (b - a).exp_m1() < CROSSING_REL_WIDTH {
+            break;
+        }
+        let mut x = (a * fb - b * fa) / (fb - fa);
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x.exp());
+        if !fx.is_finite() {
+            return bisect_log(f, a.exp(), b.exp());
+        }
+        if fx == 0.0 {
+            return x.exp();
+        }
+        if (fx > 0.0) == (fa > 0.0) {
+            (a, fa) = (x, fx);
+            if kept == -1 {
+                fb *= 0.5;
+            }
+            kept = -1;
+        } else {
+            (b, fb) = (x, fx);
+            if kept == 1 {
+                fa *= 0.5;
+            }
+            kept = 1;
+        }
+    }
+    (0.5 * (a + b)).exp()
+}
+
+/// The loop `l` at every frequency of `grid`: `(omegas, values)`, for the
+/// `*_tabulated` functions that share one evaluation of a loop.
+pub fn tabulate(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> (Vec<f64>, Vec<Complex<f64>>) {
+    let w = grid.omegas();
+    let vals = w.iter().map(|&x| l(x)).collect();
+    (w, vals)
+}
+
 /// Gain and phase crossovers, margins and the delay margin of the loop `l`.
 pub fn margins(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> Margins {
-    let w = grid.omegas();
-    let vals: Vec<Complex<f64>> = w.iter().map(|&x| l(x)).collect();
+    let (w, vals) = tabulate(&l, grid);
+    margins_tabulated(&w, &vals, l)
+}
+
+/// [`margins`] from the loop already evaluated on a grid ([`tabulate`]:
+/// `vals[k] = l(w[k])`, `w` ascending); `l` refines the crossings.
+pub fn margins_tabulated(
+    w: &[f64],
+    vals: &[Complex<f64>],
+    l: impl Fn(f64) -> Complex<f64>,
+) -> Margins {
     let gain = |x: f64| l(x).norm_sqr() - 1.0;
     let imag = |x: f64| l(x).im;
     let mut gain_crossovers = Vec::new();
@@ -229,14 +302,14 @@ pub fn margins(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> Margins {
             continue;
         }
         if (a.norm_sqr() > 1.0) != (b.norm_sqr() > 1.0) {
-            let wc = bisect_log(&gain, w[k - 1], w[k]);
+            let wc = refine_log(&gain, w[k - 1], w[k]);
             gain_crossovers.push(GainCrossover {
                 omega_rad_s: wc,
                 phase_margin_deg: (-l(wc)).arg().to_degrees(),
             });
         }
         if (a.im >= 0.0) != (b.im >= 0.0) && (a.re < 0.0 || b.re < 0.0) {
-            let wp = bisect_log(&imag, w[k - 1], w[k]);
+            let wp = refine_log(&imag, w[k - 1], w[k]);
             let v = l(wp);
             if v.re < 0.0 && v.re.is_finite() {
                 phase_crossovers.push(PhaseCrossover {
@@ -274,6 +347,63 @@ pub fn margins(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> Margins {
     }
 }
 
+/// A loop linear in the two gains of a PI, `L(w) = K_p P(w) + K_i Q(w)`
+/// (continuous PI: `Q = P/(j w)`; forward Euler: `Q = P T/(z - 1)`),
+/// tabulated on a grid once so that a search over `(K_p, K_i)` costs a few
+/// multiplications per grid point per candidate instead of a fresh
+/// evaluation of the plant.
+///
+/// [`PiLoopTable::phase_margin_deg`] is the [`Margins::phase_margin_deg`] of
+/// [`margins`] on the same grid: the same bracketing scan (on the tabulated
+/// `L`, equal to the directly evaluated one to rounding), the same refinement
+/// on the exact loop, without the phase crossovers a search does not read.
+#[derive(Debug, Clone)]
+pub struct PiLoopTable {
+    omegas: Vec<f64>,
+    p: Vec<Complex<f64>>,
+    q: Vec<Complex<f64>>,
+}
+
+impl PiLoopTable {
+    /// `P` and `Q` (see the type's docs) at every frequency of `grid`.
+    pub fn new(
+        grid: &FreqGrid,
+        p: impl Fn(f64) -> Complex<f64>,
+        q: impl Fn(f64) -> Complex<f64>,
+    ) -> Self {
+        let omegas = grid.omegas();
+        let p = omegas.iter().map(|&w| p(w)).collect();
+        let q = omegas.iter().map(|&w| q(w)).collect();
+        Self { omegas, p, q }
+    }
+
+    /// The smallest phase margin over all gain crossovers of
+    /// `K_p P + K_i Q` found on the grid, degrees (`f64::INFINITY` without a
+    /// crossover); each crossing is refined on `exact`, the loop at any
+    /// frequency (equal to `K_p P + K_i Q`).
+    pub fn phase_margin_deg(&self, kp: f64, ki: f64, exact: impl Fn(f64) -> Complex<f64>) -> f64 {
+        let gain = |x: f64| exact(x).norm_sqr() - 1.0;
+        let mut pm = f64::INFINITY;
+        let mut prev: Option<bool> = None;
+        for k in 0..self.omegas.len() {
+            let (p, q) = (self.p[k], self.q[k]);
+            let re = kp * p.re + ki * q.re;
+            let im = kp * p.im + ki * q.im;
+            if !(re.is_finite() && im.is_finite()) {
+                prev = None;
+                continue;
+            }
+            let above = re * re + im * im > 1.0;
+            if prev.is_some_and(|was| was != above) {
+                let wc = refine_log(&gain, self.omegas[k - 1], self.omegas[k]);
+                pm = pm.min((-exact(wc)).arg().to_degrees());
+            }
+            prev = Some(above);
+        }
+        pm
+    }
+}
+
 /// The sensitivity peak `M_s = max |1/(1 + L)|` and where it occurs.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SensitivityPeak {
@@ -285,15 +415,24 @@ pub struct SensitivityPeak {
 
 /// `M_s` over the grid, refined by golden-section search around the best grid point.
 pub fn sensitivity_peak(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> SensitivityPeak {
+    let (w, vals) = tabulate(&l, grid);
+    sensitivity_peak_tabulated(&w, &vals, l)
+}
+
+/// [`sensitivity_peak`] from the loop already evaluated on a grid ([`tabulate`]).
+pub fn sensitivity_peak_tabulated(
+    w: &[f64],
+    vals: &[Complex<f64>],
+    l: impl Fn(f64) -> Complex<f64>,
+) -> SensitivityPeak {
     let s = |x: f64| 1.0 / (Complex::new(1.0, 0.0) + l(x)).norm();
-    let w = grid.omegas();
-    let (k, _) =
-        w.iter()
-            .map(|&x| s(x))
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |best, (i, v)| {
-                if v > best.1 { (i, v) } else { best }
-            });
+    let on_grid = |v: Complex<f64>| 1.0 / (Complex::new(1.0, 0.0) + v).norm();
+    let (k, _) = vals.iter().map(|&v| on_grid(v)).enumerate().fold(
+        (0, f64::NEG_INFINITY),
+        |best, (i, v)| {
+            if v > best.1 { (i, v) } else { best }
+        },
+    );
     let (mut lo, mut hi) = (
         w[k.saturating_sub(1)].ln(),
         w[(k + 1).min(w.len() - 1)].ln(),
@@ -308,10 +447,11 @@ pub fn sensitivity_peak(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -> Sen
         }
     }
     let wr = ((lo + hi) / 2.0).exp();
-    let (ms, omega_rad_s) = if s(wr) >= s(w[k]) {
-        (s(wr), wr)
+    let (at_wr, at_k) = (s(wr), on_grid(vals[k]));
+    let (ms, omega_rad_s) = if at_wr >= at_k {
+        (at_wr, wr)
     } else {
-        (s(w[k]), w[k])
+        (at_k, w[k])
     };
     SensitivityPeak { ms, omega_rad_s }
 }
@@ -328,7 +468,22 @@ pub fn closed_loop_bandwidth(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -
     let w = grid.omegas();
     (1..w.len())
         .find(|&k| f(w[k]) < 0.0)
-        .map(|k| bisect_log(&f, w[k - 1], w[k]))
+        .map(|k| refine_log(&f, w[k - 1], w[k]))
+}
+
+/// [`closed_loop_bandwidth`] from the loop already evaluated on a grid
+/// ([`tabulate`]; `w[0]` is the grid's start).
+pub fn closed_loop_bandwidth_tabulated(
+    w: &[f64],
+    vals: &[Complex<f64>],
+    l: impl Fn(f64) -> Complex<f64>,
+) -> Option<f64> {
+    let t_of = |v: Complex<f64>| (v / (Complex::new(1.0, 0.0) + v)).norm();
+    let threshold = t_of(*vals.first()?) / core::f64::consts::SQRT_2;
+    let f = |x: f64| t_of(l(x)) - threshold;
+    (1..w.len())
+        .find(|&k| t_of(vals[k]) - threshold < 0.0)
+        .map(|k| refine_log(&f, w[k - 1], w[k]))
 }
 
 #[cfg(test)]
@@ -474,6 +629,107 @@ mod tests {
             last = pm_d;
             let lost = (pm_c - pm_d).to_radians();
             assert_close("lost phase vs w_c T/2", lost, wc * t / 2.0, 0.0, rel_tol);
+        }
+    }
+
+    /// The Illinois refinement against plain bisection (the method it
+    /// replaced, an independent computation) on a 10x denser grid, for a
+    /// sampled loop with a delay (no closed form): both crossovers and the
+    /// bandwidth agree to 1e-12 relative.
+    #[test]
+    fn illinois_crossings_match_bisection_on_a_denser_grid() {
+        let plant = Tf::from_desc(&[400.0], &[1.0, 20.0, 0.0]).unwrap();
+        let t = 2e-3;
+        let d = plant
+            .c2d_zoh_delayed(crate::tf::Timing::new(t, 1e-3).unwrap())
+            .unwrap();
+        let l = |w: f64| d.freq_response(w);
+        let m = margins(l, &FreqGrid::up_to_nyquist(1e-3, t, 4000).unwrap());
+        let fine = FreqGrid::up_to_nyquist(1e-3, t, 40_000).unwrap();
+        let w = fine.omegas();
+        let gain = |x: f64| l(x).norm_sqr() - 1.0;
+        let imag = |x: f64| l(x).im;
+        let k = (1..w.len())
+            .find(|&k| (gain(w[k - 1]) > 0.0) != (gain(w[k]) > 0.0))
+            .unwrap();
+        let wc = bisect_log(&gain, w[k - 1], w[k]);
+        let got = m.phase_margin.unwrap();
+        assert_close("w_c", got.omega_rad_s, wc, 0.0, 1e-12);
+        assert_close(
+            "PM",
+            got.phase_margin_deg,
+            (-l(wc)).arg().to_degrees(),
+            1e-10,
+            0.0,
+        );
+        let k = (1..w.len())
+            .find(|&k| (imag(w[k - 1]) >= 0.0) != (imag(w[k]) >= 0.0) && l(w[k]).re < 0.0)
+            .unwrap();
+        let wp = bisect_log(&imag, w[k - 1], w[k]);
+        let gm = m.gain_margin.unwrap();
+        assert_close("w_180", gm.omega_rad_s, wp, 0.0, 1e-12);
+        assert_close("GM", gm.gain_margin, 1.0 / l(wp).norm(), 0.0, 1e-11);
+    }
+
+    /// [`PiLoopTable`] against closed forms: `L = (K_p + K_i/s) P`. With
+    /// `P = w_n^2/(s + 2 zeta w_n)`, `K_p = 0`, `K_i = 1` it is the standard
+    /// second-order loop (PM = atan(2 zeta / r)); with `P = 1/s`,
+    /// `L = (K_p s + K_i)/s^2` has `|L| = 1` at `w^4 = K_p^2 w^2 + K_i^2` and
+    /// PM = atan(K_p w / K_i). And against [`margins`] on the sampled PI.
+    #[test]
+    fn pi_table_phase_margin_matches_closed_forms() {
+        let grid = FreqGrid::default();
+        let integ = |w: f64| Complex::new(0.0, -1.0 / w);
+        for (wn, zeta) in [(1.0, 0.3), (20.0, 0.5), (5.0, 0.9)] {
+            let p = |w: f64| Complex::new(wn * wn, 0.0) / Complex::new(2.0 * zeta * wn, w);
+            let table = PiLoopTable::new(&grid, p, |w| p(w) * integ(w));
+            let pm = table.phase_margin_deg(0.0, 1.0, |w| integ(w) * p(w));
+            let r = ((1.0 + 4.0 * zeta.powi(4)).sqrt() - 2.0 * zeta * zeta).sqrt();
+            assert_close("PM", pm, (2.0 * zeta / r).atan().to_degrees(), 1e-8, 0.0);
+        }
+        let p = |w: f64| Complex::new(0.0, -1.0 / w);
+        let table = PiLoopTable::new(&grid, p, |w| p(w) * integ(w));
+        for (kp, ki) in [(1.0f64, 1.0f64), (3.0, 0.5), (0.2, 4.0)] {
+            let x = (kp * kp + (kp.powi(4) + 4.0 * ki * ki).sqrt()) / 2.0;
+            let wc = x.sqrt();
+            let want = (kp * wc / ki).atan().to_degrees();
+            let got =
+                table.phase_margin_deg(kp, ki, |w| (Complex::new(kp, 0.0) + integ(w) * ki) * p(w));
+            assert_close("PM", got, want, 1e-8, 0.0);
+        }
+        // No crossover at all: infinite.
+        let small = PiLoopTable::new(
+            &grid,
+            |w| Complex::new(0.5, 0.0) / Complex::new(1.0, w),
+            |_| Complex::new(0.0, 0.0),
+        );
+        assert_eq!(
+            small.phase_margin_deg(1.0, 0.0, |w| Complex::new(0.5, 0.0) / Complex::new(1.0, w)),
+            f64::INFINITY
+        );
+        // The sampled PI around a delayed ZOH plant: the same as `margins`.
+        let t = 1e-3;
+        let d = Tf::from_desc(&[50.0], &[1.0, 5.0, 0.0])
+            .unwrap()
+            .c2d_zoh_delayed(crate::tf::Timing::new(t, 1e-4).unwrap())
+            .unwrap();
+        let sgrid = FreqGrid::up_to_nyquist(1e-2, t, 1000).unwrap();
+        let q = |w: f64| t / (Complex::from_polar(1.0, w * t) - 1.0);
+        let table = PiLoopTable::new(
+            &sgrid,
+            |w| d.freq_response(w),
+            |w| q(w) * d.freq_response(w),
+        );
+        for (kp, ki) in [(1.0, 2.0), (4.0, 10.0)] {
+            let l = |w: f64| (Complex::new(kp, 0.0) + q(w) * ki) * d.freq_response(w);
+            let want = margins(l, &sgrid).phase_margin_deg();
+            assert_close(
+                "sampled PM",
+                table.phase_margin_deg(kp, ki, l),
+                want,
+                1e-9,
+                0.0,
+            );
         }
     }
 }

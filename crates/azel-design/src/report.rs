@@ -85,8 +85,10 @@ pub struct LoopFigures {
 impl LoopFigures {
     /// Figures of the loop `l` on `grid`, with the given closed-loop stability.
     pub fn of(l: impl Fn(f64) -> Complex<f64> + Copy, grid: &FreqGrid, stable: bool) -> Self {
-        let m = margins::margins(l, grid);
-        let s = margins::sensitivity_peak(l, grid);
+        // One evaluation of the loop on the grid serves all three.
+        let (w, vals) = margins::tabulate(l, grid);
+        let m = margins::margins_tabulated(&w, &vals, l);
+        let s = margins::sensitivity_peak_tabulated(&w, &vals, l);
         let finite = |x: f64| x.is_finite().then_some(x);
         LoopFigures {
             stable,
@@ -95,7 +97,7 @@ impl LoopFigures {
             phase_margin_deg: m.phase_margin.map(|c| c.phase_margin_deg),
             gain_crossover_rad_s: m.phase_margin.map(|c| c.omega_rad_s),
             delay_margin_s: finite(m.delay_margin_s),
-            bandwidth_rad_s: margins::closed_loop_bandwidth(l, grid),
+            bandwidth_rad_s: margins::closed_loop_bandwidth_tabulated(&w, &vals, l),
             sensitivity_peak: s.ms,
             sensitivity_peak_rad_s: s.omega_rad_s,
         }

@@ -562,14 +562,13 @@ pub fn fig6_maps(
     ext: &str,
     opts: &MapOptions,
 ) -> Result<Vec<Fig6Map>, ReportError> {
-    let mut written = Vec::new();
-    for a in &rep.axes {
+    let one = |a: &AxisReport| -> Result<Option<[Fig6Map; 2]>, ReportError> {
         let Some(l) = a
             .loops
             .iter()
             .find(|l| l.name == "outer_eq14_model" || l.name == "friction_comp")
         else {
-            continue;
+            return Ok(None);
         };
         let map_err = |reason: String| ReportError::Map {
             axis: a.axis.to_string(),
@@ -583,16 +582,32 @@ pub fn fig6_maps(
             .and_then(|t| t.with_current_loop(a.current_loop_bandwidth_hz))
             .map_err(|e| map_err(e.to_string()))?;
         write_map(&g, l, a.axis, &path, &path_s, opts, timing)?;
-        written.push(Fig6Map {
-            axis: a.axis.to_string(),
-            path: path.display().to_string(),
-            sampled: false,
-        });
-        written.push(Fig6Map {
-            axis: a.axis.to_string(),
-            path: path_s.display().to_string(),
-            sampled: true,
-        });
+        Ok(Some([
+            Fig6Map {
+                axis: a.axis.to_string(),
+                path: path.display().to_string(),
+                sampled: false,
+            },
+            Fig6Map {
+                axis: a.axis.to_string(),
+                path: path_s.display().to_string(),
+                sampled: true,
+            },
+        ]))
+    };
+    // The axes' maps (the sampled one's per-pair stability test dominates) on
+    // two threads; results in axis order, the first failure reported.
+    let one = &one;
+    let per_axis: Vec<_> = std::thread::scope(|sc| {
+        let handles: Vec<_> = rep.axes.iter().map(|a| sc.spawn(move || one(a))).collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    });
+    let mut written = Vec::new();
+    for maps in per_axis {
+        written.extend(maps?.into_iter().flatten());
     }
     Ok(written)
 }
@@ -717,7 +732,6 @@ fn write_map(
         marks,
         size: (900, 720),
     };
-    let kps = map.kp.clone();
     let what = loop_title(l.name);
     heat(
         format!("Fig. 6: phase margin of the {axis} {what}"),
@@ -730,9 +744,11 @@ fn write_map(
     let sg = SampledGyroLoop::new(g, timing).map_err(|e| map_err(e.to_string()))?;
     let smap =
         sampled_phase_margin_map(&sg, &spec).map_err(|e| map_err(format!("sampled map: {e}")))?;
-    let sb: Vec<(f64, f64)> = kps
+    // The sampled map's boundary is `sg.ki_max` at each of its `K_p` (computed once).
+    let sb: Vec<(f64, f64)> = smap
+        .boundary
         .iter()
-        .map(|&kp| (kp, sg.ki_max(kp).unwrap_or(f64::NAN)))
+        .map(|b| (b.kp, b.ki_max.unwrap_or(f64::NAN)))
         .collect();
     let mut sb = Series::new(
         format!("sampled boundary ({:.0} Hz, numeric)", 1.0 / ts),

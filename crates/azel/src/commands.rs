@@ -203,9 +203,18 @@ pub(crate) fn run(arg: &str, args: &RunArgs) -> Result<Status, Failure> {
     };
     let summary_path = dir.join("summary.json");
     let trace_path = dir.join("trace.csv");
-    crate::paper_cmd::write_data(&dir, &output)?;
-    let figures =
-        crate::paper_cmd::write_figures_and_report(&dir, &s, &output, &prepared, &[], None)?;
+    // The trace file and the figures only read the run: written side by side.
+    let (data, figures) = std::thread::scope(|sc| {
+        let data = sc.spawn(|| crate::paper_cmd::write_data(&dir, &output));
+        let figures =
+            crate::paper_cmd::write_figures_and_report(&dir, &s, &output, &prepared, &[], None);
+        (
+            data.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            figures,
+        )
+    });
+    data?;
+    let figures = figures?;
     crate::out!("{}", azel_report::summary::render_summary(&output.summary));
     crate::outln!(
         "wrote {}, {}, {} figures and {}",

@@ -96,7 +96,7 @@ use serde::Serialize;
 
 use crate::error::DesignError;
 use crate::loops::{self, SampledPlant};
-use crate::margins::{self, FreqGrid};
+use crate::margins::{self, FreqGrid, PiLoopTable};
 use crate::paper::{self, GyroLoop, StictionSide};
 use crate::poly::Poly;
 use crate::tf::{DiscreteTf, Tf, Timing};
@@ -386,10 +386,14 @@ impl Recorder<'_> {
 /// a PI loop falls as `K_i` grows at fixed `K_p`); a second, finer grid around
 /// the best `K_p` refines it. `None` if no `K_p` reaches the target.
 pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
-    let grid = design_grid();
+    let table = PiLoopTable::new(
+        &design_grid(),
+        |w| loop_.plant_freq_response(w),
+        |w| loop_.plant_freq_response(w) * Complex::new(0.0, -1.0 / w),
+    );
     search_pi_with(loop_, 60, &|kp, ki| {
         loop_.is_stable(kp, ki)
-            && margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid).phase_margin_deg()
+            && table.phase_margin_deg(kp, ki, |w| loop_.loop_freq_response(kp, ki, w))
                 >= pm_target_deg
     })
 }
@@ -564,35 +568,6 @@ impl SampledCascade {
 
     fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
         self.outer_pi(kp, ki, w) * self.outer_plant(w)
-    }
-}
-
-/// A frequency response evaluated once on a grid's points, for searches that
-/// evaluate `PI(kp, ki) x plant` for many gains: the plant does not depend on
-/// them. Off-grid frequencies (the margin refinement) are evaluated exactly.
-struct OnGrid<F> {
-    omegas: Vec<f64>,
-    values: Vec<Complex<f64>>,
-    exact: F,
-}
-
-impl<F: Fn(f64) -> Complex<f64>> OnGrid<F> {
-    fn new(grid: &FreqGrid, exact: F) -> Self {
-        let omegas = grid.omegas();
-        let values = omegas.iter().map(|&w| exact(w)).collect();
-        OnGrid {
-            omegas,
-            values,
-            exact,
-        }
-    }
-
-    #[inline]
-    fn at(&self, w: f64) -> Complex<f64> {
-        match self.omegas.binary_search_by(|x| x.total_cmp(&w)) {
-            Ok(i) => self.values[i],
-            Err(_) => (self.exact)(w),
-        }
     }
 }
 
@@ -1157,14 +1132,16 @@ fn outer_pi_design(
     let outer = match t.outer.design_model {
         OuterDesignModel::FirstOrderLag => search_pi(&g_outer, pm_o),
         OuterDesignModel::AsBuilt => {
-            let plant = OnGrid::new(&coarse, |w| {
+            let plant = |w: f64| {
                 let s = Complex::new(0.0, w);
                 model.inner_closed(s) * model.gyro(s)
-            });
+            };
+            let table =
+                PiLoopTable::new(&coarse, plant, |w| plant(w) * Complex::new(0.0, -1.0 / w));
             search_pi_with(&g_outer, 30, &|kp, ki| {
                 let pi = |w: f64| Complex::new(kp, 0.0) + Complex::new(0.0, -ki / w);
                 model.is_stable(kp, ki)
-                    && margins::margins(|w| pi(w) * plant.at(w), &coarse).phase_margin_deg() >= pm_o
+                    && table.phase_margin_deg(kp, ki, |w| pi(w) * plant(w)) >= pm_o
             })
         }
         OuterDesignModel::Sampled => {
@@ -1173,12 +1150,14 @@ fn outer_pi_design(
                 .map_err(step(name, "cascade sampled"))?;
             let grid =
                 FreqGrid::up_to_nyquist(1e-2, ts, 1000).map_err(step(name, "cascade sampled"))?;
-            let plant = OnGrid::new(&grid, |w| parts.outer_plant(w));
+            let table = PiLoopTable::new(
+                &grid,
+                |w| parts.outer_plant(w),
+                |w| parts.outer_pi(0.0, 1.0, w) * parts.outer_plant(w),
+            );
             search_pi_with(&g_outer, 30, &|kp, ki| {
                 model.is_stable(kp, ki)
-                    && margins::margins(|w| parts.outer_pi(kp, ki, w) * plant.at(w), &grid)
-                        .phase_margin_deg()
-                        >= pm_o
+                    && table.phase_margin_deg(kp, ki, |w| parts.outer_loop(kp, ki, w)) >= pm_o
             })
         }
     }

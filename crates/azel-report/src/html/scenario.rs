@@ -401,18 +401,29 @@ pub fn write_scenario_report(dir: &Path, run: &ScenarioRun) -> Result<Vec<Figure
         .control
         .as_ref()
         .is_some_and(|c| c.mode == ControlMode::Inertial);
-    if let (true, Some(rep)) = (inertial, run.analysis) {
+    // The Fig. 6 maps (from the analysis) and the run's figures (from the
+    // trace) are independent: drawn on two threads, listed in this order.
+    let maps = |rep: &PlatformReport| {
         let opts = MapOptions {
             points: MAP_POINTS,
             ..MapOptions::default()
         };
-        figs.extend(
-            fig6_maps(rep, &s.sensors.gyro, dir, "svg", &opts)?
-                .into_iter()
-                .map(fig6_figure),
-        );
+        fig6_maps(rep, &s.sensors.gyro, dir, "svg", &opts)
+    };
+    let (maps, run_figs) = match (inertial, run.analysis) {
+        (true, Some(rep)) => std::thread::scope(|sc| {
+            let m = sc.spawn(|| maps(rep));
+            let f = scenario_figures(s, run.output, run.config, dir);
+            // A panic drawing the maps is re-raised here, as if drawn on this thread.
+            let m = m.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+            (Some(m), f)
+        }),
+        _ => (None, scenario_figures(s, run.output, run.config, dir)),
+    };
+    if let Some(m) = maps {
+        figs.extend(m?.into_iter().map(fig6_figure));
     }
-    figs.extend(scenario_figures(s, run.output, run.config, dir)?);
+    figs.extend(run_figs?);
     figs.extend(run.extra.iter().cloned());
     let gains = match (&s.control, run.design) {
         (None, _) => Gains::None,
