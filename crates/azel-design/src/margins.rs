@@ -360,9 +360,16 @@ pub fn margins_tabulated(
 #[derive(Debug, Clone)]
 pub struct PiLoopTable {
     omegas: Vec<f64>,
-    p: Vec<Complex<f64>>,
-    q: Vec<Complex<f64>>,
+    /// `|P|^2`, `2 Re(P conj(Q))`, `|Q|^2` per grid point: `|L|^2` is their
+    /// quadratic form in `(K_p, K_i)`, three multiply-adds per point.
+    terms: Vec<[f64; 3]>,
+    /// Per block of [`BLOCK`] intervals (points `b BLOCK ..= (b + 1) BLOCK`):
+    /// the smallest and largest of each term, `None` if a value is not finite.
+    blocks: Vec<Option<[[f64; 2]; 3]>>,
 }
+
+/// Grid intervals per block of [`PiLoopTable`].
+const BLOCK: usize = 16;
 
 impl PiLoopTable {
     /// `P` and `Q` (see the type's docs) at every frequency of `grid`.
@@ -372,33 +379,89 @@ impl PiLoopTable {
         q: impl Fn(f64) -> Complex<f64>,
     ) -> Self {
         let omegas = grid.omegas();
-        let p = omegas.iter().map(|&w| p(w)).collect();
-        let q = omegas.iter().map(|&w| q(w)).collect();
-        Self { omegas, p, q }
+        let terms: Vec<[f64; 3]> = omegas
+            .iter()
+            .map(|&w| {
+                let (p, q) = (p(w), q(w));
+                [p.norm_sqr(), 2.0 * (p * q.conj()).re, q.norm_sqr()]
+            })
+            .collect();
+        let blocks = (0..(terms.len() - 1).div_ceil(BLOCK))
+            .map(|b| {
+                let pts = &terms[b * BLOCK..=((b + 1) * BLOCK).min(terms.len() - 1)];
+                let mut r = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
+                for t in pts {
+                    for (r, &v) in r.iter_mut().zip(t) {
+                        if !v.is_finite() {
+                            return None;
+                        }
+                        *r = [r[0].min(v), r[1].max(v)];
+                    }
+                }
+                Some(r)
+            })
+            .collect();
+        Self {
+            omegas,
+            terms,
+            blocks,
+        }
     }
 
     /// The smallest phase margin over all gain crossovers of
     /// `K_p P + K_i Q` found on the grid, degrees (`f64::INFINITY` without a
     /// crossover); each crossing is refined on `exact`, the loop at any
-    /// frequency (equal to `K_p P + K_i Q`).
+    /// frequency (equal to `K_p P + K_i Q`). Grid points where the loop is not
+    /// finite are skipped, as [`margins`] does.
+    ///
+    /// A block of grid intervals whose bounds on `|L|^2` (from the terms'
+    /// ranges; rounding is monotone, so the bounds hold in floating point)
+    /// lie wholly above or wholly at-or-below 1 holds no crossing and is
+    /// skipped: the same crossings as a scan of every point, at a fraction of
+    /// the cost.
     pub fn phase_margin_deg(&self, kp: f64, ki: f64, exact: impl Fn(f64) -> Complex<f64>) -> f64 {
         let gain = |x: f64| exact(x).norm_sqr() - 1.0;
+        let c = [kp * kp, kp * ki, ki * ki];
+        let l2 = |t: &[f64; 3]| c[0] * t[0] + c[1] * t[1] + c[2] * t[2];
         let mut pm = f64::INFINITY;
+        // `above` at the previous point (`None`: not finite or not yet seen).
         let mut prev: Option<bool> = None;
-        for k in 0..self.omegas.len() {
-            let (p, q) = (self.p[k], self.q[k]);
-            let re = kp * p.re + ki * q.re;
-            let im = kp * p.im + ki * q.im;
-            if !(re.is_finite() && im.is_finite()) {
-                prev = None;
-                continue;
+        for (b, range) in self.blocks.iter().enumerate() {
+            let first = b * BLOCK;
+            let last = ((b + 1) * BLOCK).min(self.terms.len() - 1);
+            if let Some(r) = range {
+                let (mut lo, mut hi) = (0.0, 0.0);
+                for (ck, [mn, mx]) in c.iter().zip(r) {
+                    let (x, y) = (ck * mn, ck * mx);
+                    lo += x.min(y);
+                    hi += x.max(y);
+                }
+                // Every point of the block, its first included, on one side.
+                let uniform = if lo > 1.0 {
+                    Some(true)
+                } else if hi <= 1.0 {
+                    Some(false)
+                } else {
+                    None
+                };
+                if let Some(u) = uniform.filter(|_| lo.is_finite() && hi.is_finite()) {
+                    prev = Some(u);
+                    continue;
+                }
             }
-            let above = re * re + im * im > 1.0;
-            if prev.is_some_and(|was| was != above) {
-                let wc = refine_log(&gain, self.omegas[k - 1], self.omegas[k]);
-                pm = pm.min((-exact(wc)).arg().to_degrees());
+            for k in first..=last {
+                let v = l2(&self.terms[k]);
+                if !v.is_finite() {
+                    prev = None;
+                    continue;
+                }
+                let above = v > 1.0;
+                if k > first && prev.is_some_and(|was| was != above) {
+                    let wc = refine_log(&gain, self.omegas[k - 1], self.omegas[k]);
+                    pm = pm.min((-exact(wc)).arg().to_degrees());
+                }
+                prev = Some(above);
             }
-            prev = Some(above);
         }
         pm
     }

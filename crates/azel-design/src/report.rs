@@ -1127,14 +1127,13 @@ pub fn platform_report(
         });
     }
     let j_max = plant.rigid_max_inertia_kg_m2();
-    let mut axes = Vec::new();
-    for (i, name) in crate::design::AXES.iter().enumerate() {
+    let one = |i: usize| {
         let inertial = match &config.inertial {
             InertialLaw::Cascade(c) => InertialGains::Cascade(&c[i]),
             InertialLaw::FrictionCompensation(f) => InertialGains::FrictionCompensation(&f[i]),
         };
-        axes.push(axis_report_with(
-            name,
+        axis_report_with(
+            crate::design::AXES[i],
             plant.axes()[i],
             j_max[i],
             gyro,
@@ -1146,8 +1145,19 @@ pub fn platform_report(
                 command: &config.filters.command[i],
                 gyro: &config.filters.gyro[i],
             },
-        )?);
-    }
+        )
+    };
+    // The axes are independent: analysed on two threads, in axis order, the
+    // azimuth's error reported first.
+    let (az, el) = std::thread::scope(|sc| {
+        let el = sc.spawn(|| one(1));
+        let az = one(0);
+        (
+            az,
+            el.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
+    });
+    let axes = vec![az?, el?];
     Ok(PlatformReport {
         sample_time_s: timing.sample_time_s,
         computation_delay_s: timing.computation_delay_s,

@@ -539,10 +539,13 @@ impl CascadeModel {
         SampledMargins::of(|w| parts.outer_loop(kp, ki, w), timing.sample_time_s)
     }
 
+    /// Hurwitz test of the characteristic polynomial by its Routh array (a
+    /// few divisions, where the roots cost an eigenvalue problem per call of
+    /// the outer search). It can differ from the roots' signs only within
+    /// rounding of the stability boundary, where the phase margin is ~0 and
+    /// the search refuses the point either way.
     fn is_stable(&self, kp: f64, ki: f64) -> bool {
-        self.char_poly(kp, ki)
-            .roots()
-            .is_ok_and(|r| r.iter().all(|z| z.re < 0.0))
+        crate::routh::routh_hurwitz(&self.char_poly(kp, ki)).is_ok_and(|r| r.is_stable())
     }
 }
 
@@ -639,8 +642,8 @@ pub fn paper_design(
     targets.validate()?;
     // A two-mass axis is designed as one rigid body below its mode (J_m + J_l).
     let j_max = plant.rigid_max_inertia_kg_m2();
-    let mut provenance = Vec::new();
-    let mut design_axis = |i: usize| -> Result<AxisDesign, PaperDesignError> {
+    let design_axis = |i: usize| -> Result<(AxisDesign, Vec<GainProvenance>), PaperDesignError> {
+        let mut provenance = Vec::new();
         let mut rec = Recorder {
             axis: AXES[i],
             out: &mut provenance,
@@ -653,10 +656,22 @@ pub fn paper_design(
                 step: "current loop",
                 source,
             })?;
-        design_one_axis(plant.axes()[i], j_max[i], gyro, targets, timing, &mut rec)
+        let d = design_one_axis(plant.axes()[i], j_max[i], gyro, targets, timing, &mut rec)?;
+        Ok((d, provenance))
     };
-    let az = design_axis(0)?;
-    let el = design_axis(1)?;
+    // The axes are independent: designed on two threads, recorded in axis
+    // order, the azimuth's refusal reported first (as when designed in turn).
+    let (az, el) = std::thread::scope(|sc| {
+        let el = sc.spawn(|| design_axis(1));
+        let az = design_axis(0);
+        (
+            az,
+            el.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
+    });
+    let (az, mut provenance) = az?;
+    let (el, el_provenance) = el?;
+    provenance.extend(el_provenance);
     Ok(PaperDesign {
         targets: *targets,
         timing,
