@@ -28,7 +28,10 @@
 //! bracketing secant: superlinear, about 8 evaluations instead of the 37 of
 //! bisection, never leaving the bracket) to relative width 1e-13, the width the
 //! bisection this replaces stopped at; tests check it against closed forms and
-//! against a bisection on a 10x denser grid. Two crossings
+//! against a bisection on a 10x denser grid. The bandwidth keeps the bisection:
+//! the paper design builds the outer loop's model from it (`K_eq = a_eq = w_b`),
+//! so it stays bit for bit what it was and with it every gain (a last-bit change
+//! of a gain moves a 160 s stick/slip simulation in its sixth digit). Two crossings
 //! closer together than one grid step can be missed; the default grid
 //! ([`FreqGrid::default`], 1e-3 to 1e5 rad/s, 4000 points) has steps of 0.2 %.
 //!
@@ -531,7 +534,7 @@ pub fn closed_loop_bandwidth(l: impl Fn(f64) -> Complex<f64>, grid: &FreqGrid) -
     let w = grid.omegas();
     (1..w.len())
         .find(|&k| f(w[k]) < 0.0)
-        .map(|k| refine_log(&f, w[k - 1], w[k]))
+        .map(|k| bisect_log(&f, w[k - 1], w[k]))
 }
 
 /// [`closed_loop_bandwidth`] from the loop already evaluated on a grid
@@ -546,7 +549,7 @@ pub fn closed_loop_bandwidth_tabulated(
     let f = |x: f64| t_of(l(x)) - threshold;
     (1..w.len())
         .find(|&k| t_of(vals[k]) - threshold < 0.0)
-        .map(|k| refine_log(&f, w[k - 1], w[k]))
+        .map(|k| bisect_log(&f, w[k - 1], w[k]))
 }
 
 #[cfg(test)]

@@ -8,10 +8,10 @@
 //!
 //! # Cost
 //!
-//! `paper_design` is the costly part of setting a scenario up (about 0.3 s in
-//! release), so each distinct (plant, gyro, targets) is designed once and shared;
-//! the designs, then the scenarios (simulation, figures, report), run in parallel
-//! threads.
+//! `paper_design` is the costly part of setting a scenario up (about 10 ms in
+//! release, `cargo bench -p azel-scenario --bench resolve`), so each distinct
+//! (plant, gyro, targets) is designed once and shared; the designs, then the
+//! scenarios (simulation, figures, report), run in parallel threads.
 
 use std::fs;
 use std::path::{Path, PathBuf};
