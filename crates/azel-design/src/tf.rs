@@ -421,16 +421,15 @@ fn resolvent_stack<const N: usize>(
             x.swap(p, k);
         }
         let inv = Complex::new(1.0, 0.0) / m[k][k];
+        let (pivot, xk) = (m[k], x[k]);
         for i in k + 1..n {
             let f = m[i][k] * inv;
             if f == zero {
                 continue;
             }
-            for j in k + 1..n {
-                let mkj = m[k][j];
-                m[i][j] -= f * mkj;
+            for (mij, &mkj) in m[i][k + 1..n].iter_mut().zip(&pivot[k + 1..n]) {
+                *mij -= f * mkj;
             }
-            let xk = x[k];
             x[i] -= f * xk;
         }
     }
