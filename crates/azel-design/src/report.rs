@@ -85,8 +85,10 @@ pub struct LoopFigures {
 impl LoopFigures {
     /// Figures of the loop `l` on `grid`, with the given closed-loop stability.
     pub fn of(l: impl Fn(f64) -> Complex<f64> + Copy, grid: &FreqGrid, stable: bool) -> Self {
-        let m = margins::margins(l, grid);
-        let s = margins::sensitivity_peak(l, grid);
+        // One evaluation of the loop on the grid serves all three.
+        let (w, vals) = margins::tabulate(l, grid);
+        let m = margins::margins_tabulated(&w, &vals, l);
+        let s = margins::sensitivity_peak_tabulated(&w, &vals, l);
         let finite = |x: f64| x.is_finite().then_some(x);
         LoopFigures {
             stable,
@@ -95,7 +97,7 @@ impl LoopFigures {
             phase_margin_deg: m.phase_margin.map(|c| c.phase_margin_deg),
             gain_crossover_rad_s: m.phase_margin.map(|c| c.omega_rad_s),
             delay_margin_s: finite(m.delay_margin_s),
-            bandwidth_rad_s: margins::closed_loop_bandwidth(l, grid),
+            bandwidth_rad_s: margins::closed_loop_bandwidth_tabulated(&w, &vals, l),
             sensitivity_peak: s.ms,
             sensitivity_peak_rad_s: s.omega_rad_s,
         }
@@ -1203,14 +1205,13 @@ pub fn platform_report(
         });
     }
     let j_max = plant.rigid_max_inertia_kg_m2();
-    let mut axes = Vec::new();
-    for (i, name) in crate::design::AXES.iter().enumerate() {
+    let one = |i: usize| {
         let inertial = match &config.inertial {
             InertialLaw::Cascade(c) => InertialGains::Cascade(&c[i]),
             InertialLaw::FrictionCompensation(f) => InertialGains::FrictionCompensation(&f[i]),
         };
-        axes.push(axis_report_with(
-            name,
+        axis_report_with(
+            crate::design::AXES[i],
             plant.axes()[i],
             j_max[i],
             gyro,
@@ -1222,8 +1223,19 @@ pub fn platform_report(
                 command: &config.filters.command[i],
                 gyro: &config.filters.gyro[i],
             },
-        )?);
-    }
+        )
+    };
+    // The axes are independent: analysed on two threads, in axis order, the
+    // azimuth's error reported first.
+    let (az, el) = std::thread::scope(|sc| {
+        let el = sc.spawn(|| one(1));
+        let az = one(0);
+        (
+            az,
+            el.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
+    });
+    let axes = vec![az?, el?];
     Ok(PlatformReport {
         sample_time_s: timing.sample_time_s,
         computation_delay_s: timing.computation_delay_s,

@@ -96,7 +96,7 @@ use serde::Serialize;
 
 use crate::error::DesignError;
 use crate::loops::{self, SampledPlant};
-use crate::margins::{self, FreqGrid};
+use crate::margins::{self, FreqGrid, PiLoopTable};
 use crate::paper::{self, GyroLoop, StictionSide};
 use crate::poly::Poly;
 use crate::tf::{DiscreteTf, Tf, Timing};
@@ -386,10 +386,14 @@ impl Recorder<'_> {
 /// a PI loop falls as `K_i` grows at fixed `K_p`); a second, finer grid around
 /// the best `K_p` refines it. `None` if no `K_p` reaches the target.
 pub fn search_pi(loop_: &GyroLoop, pm_target_deg: f64) -> Option<PiPoint> {
-    let grid = design_grid();
+    let table = PiLoopTable::new(
+        &design_grid(),
+        |w| loop_.plant_freq_response(w),
+        |w| loop_.plant_freq_response(w) * Complex::new(0.0, -1.0 / w),
+    );
     search_pi_with(loop_, 60, &|kp, ki| {
         loop_.is_stable(kp, ki)
-            && margins::margins(|w| loop_.loop_freq_response(kp, ki, w), &grid).phase_margin_deg()
+            && table.phase_margin_deg(kp, ki, |w| loop_.loop_freq_response(kp, ki, w))
                 >= pm_target_deg
     })
 }
@@ -535,10 +539,13 @@ impl CascadeModel {
         SampledMargins::of(|w| parts.outer_loop(kp, ki, w), timing.sample_time_s)
     }
 
+    /// Hurwitz test of the characteristic polynomial by its Routh array (a
+    /// few divisions, where the roots cost an eigenvalue problem per call of
+    /// the outer search). It can differ from the roots' signs only within
+    /// rounding of the stability boundary, where the phase margin is ~0 and
+    /// the search refuses the point either way.
     fn is_stable(&self, kp: f64, ki: f64) -> bool {
-        self.char_poly(kp, ki)
-            .roots()
-            .is_ok_and(|r| r.iter().all(|z| z.re < 0.0))
+        crate::routh::routh_hurwitz(&self.char_poly(kp, ki)).is_ok_and(|r| r.is_stable())
     }
 }
 
@@ -564,35 +571,6 @@ impl SampledCascade {
 
     fn outer_loop(&self, kp: f64, ki: f64, w: f64) -> Complex<f64> {
         self.outer_pi(kp, ki, w) * self.outer_plant(w)
-    }
-}
-
-/// A frequency response evaluated once on a grid's points, for searches that
-/// evaluate `PI(kp, ki) x plant` for many gains: the plant does not depend on
-/// them. Off-grid frequencies (the margin refinement) are evaluated exactly.
-struct OnGrid<F> {
-    omegas: Vec<f64>,
-    values: Vec<Complex<f64>>,
-    exact: F,
-}
-
-impl<F: Fn(f64) -> Complex<f64>> OnGrid<F> {
-    fn new(grid: &FreqGrid, exact: F) -> Self {
-        let omegas = grid.omegas();
-        let values = omegas.iter().map(|&w| exact(w)).collect();
-        OnGrid {
-            omegas,
-            values,
-            exact,
-        }
-    }
-
-    #[inline]
-    fn at(&self, w: f64) -> Complex<f64> {
-        match self.omegas.binary_search_by(|x| x.total_cmp(&w)) {
-            Ok(i) => self.values[i],
-            Err(_) => (self.exact)(w),
-        }
     }
 }
 
@@ -664,8 +642,8 @@ pub fn paper_design(
     targets.validate()?;
     // A two-mass axis is designed as one rigid body below its mode (J_m + J_l).
     let j_max = plant.rigid_max_inertia_kg_m2();
-    let mut provenance = Vec::new();
-    let mut design_axis = |i: usize| -> Result<AxisDesign, PaperDesignError> {
+    let design_axis = |i: usize| -> Result<(AxisDesign, Vec<GainProvenance>), PaperDesignError> {
+        let mut provenance = Vec::new();
         let mut rec = Recorder {
             axis: AXES[i],
             out: &mut provenance,
@@ -678,10 +656,22 @@ pub fn paper_design(
                 step: "current loop",
                 source,
             })?;
-        design_one_axis(plant.axes()[i], j_max[i], gyro, targets, timing, &mut rec)
+        let d = design_one_axis(plant.axes()[i], j_max[i], gyro, targets, timing, &mut rec)?;
+        Ok((d, provenance))
     };
-    let az = design_axis(0)?;
-    let el = design_axis(1)?;
+    // The axes are independent: designed on two threads, recorded in axis
+    // order, the azimuth's refusal reported first (as when designed in turn).
+    let (az, el) = std::thread::scope(|sc| {
+        let el = sc.spawn(|| design_axis(1));
+        let az = design_axis(0);
+        (
+            az,
+            el.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
+    });
+    let (az, mut provenance) = az?;
+    let (el, el_provenance) = el?;
+    provenance.extend(el_provenance);
     Ok(PaperDesign {
         targets: *targets,
         timing,
@@ -1157,14 +1147,16 @@ fn outer_pi_design(
     let outer = match t.outer.design_model {
         OuterDesignModel::FirstOrderLag => search_pi(&g_outer, pm_o),
         OuterDesignModel::AsBuilt => {
-            let plant = OnGrid::new(&coarse, |w| {
+            let plant = |w: f64| {
                 let s = Complex::new(0.0, w);
                 model.inner_closed(s) * model.gyro(s)
-            });
+            };
+            let table =
+                PiLoopTable::new(&coarse, plant, |w| plant(w) * Complex::new(0.0, -1.0 / w));
             search_pi_with(&g_outer, 30, &|kp, ki| {
                 let pi = |w: f64| Complex::new(kp, 0.0) + Complex::new(0.0, -ki / w);
                 model.is_stable(kp, ki)
-                    && margins::margins(|w| pi(w) * plant.at(w), &coarse).phase_margin_deg() >= pm_o
+                    && table.phase_margin_deg(kp, ki, |w| pi(w) * plant(w)) >= pm_o
             })
         }
         OuterDesignModel::Sampled => {
@@ -1173,12 +1165,14 @@ fn outer_pi_design(
                 .map_err(step(name, "cascade sampled"))?;
             let grid =
                 FreqGrid::up_to_nyquist(1e-2, ts, 1000).map_err(step(name, "cascade sampled"))?;
-            let plant = OnGrid::new(&grid, |w| parts.outer_plant(w));
+            let table = PiLoopTable::new(
+                &grid,
+                |w| parts.outer_plant(w),
+                |w| parts.outer_pi(0.0, 1.0, w) * parts.outer_plant(w),
+            );
             search_pi_with(&g_outer, 30, &|kp, ki| {
                 model.is_stable(kp, ki)
-                    && margins::margins(|w| parts.outer_pi(kp, ki, w) * plant.at(w), &grid)
-                        .phase_margin_deg()
-                        >= pm_o
+                    && table.phase_margin_deg(kp, ki, |w| parts.outer_loop(kp, ki, w)) >= pm_o
             })
         }
     }
