@@ -49,9 +49,20 @@
 //! method's order (observed > 3 with LuGre on the motor side, same test). A
 //! rigid axis takes exactly the operations it took before (bit-identical traces).
 //!
-//! **Gyros** are advanced by their exact discretization over each accepted step
-//! (first-order hold of the true inertial rate between the step's ends: exact while
-//! the acceleration is constant over the step, second order in the step otherwise).
+//! **Gyros** are advanced by their exact discretization over each accepted step,
+//! the true inertial rate held as the parabola through its values at the step's
+//! start, middle and end (`GyroState::advance_quadratic`), the middle value from
+//! RK4's continuous extension of order 3 (free: the step's own stages). The
+//! error is third order in the step where the rate is smooth; events cut the
+//! steps where it is not. The first-order hold used before (second order) was
+//! the cause of the 0.6 % step error of the static-friction pointing at the
+//! default 0.5 ms step: the gyro, a 2nd-order filter of the rate, lags by
+//! `h^2 w''/12` per step, largest at the stick/slip episodes where the
+//! acceleration varies fastest; a 1/8-step first-order hold took it to 1.3e-4,
+//! the parabola to 2.6e-4 at no cost (`azel-scenario/tests/step_convergence.rs`:
+//! every paper scenario's spec values within 0.1 % of their step-converged
+//! values at the default step). A two-mass axis (its load rate inside the
+//! shaft's linear block) keeps the first-order hold.
 //!
 //! Accuracy and cost are measured in `tests/convergence.rs` and `benches/`.
 
@@ -114,6 +125,10 @@ pub struct Integrator {
 
 /// The drive torques at the stage times of one trial step: start, mid, end.
 type StageTorques = [[f64; 2]; 3];
+
+/// A trial step's end state and its inertial rates at mid-step (rad/s; `None`
+/// with a two-mass axis).
+type Trial = ([f64; N], Option<[f64; 2]>);
 
 impl Integrator {
     /// A new integrator at `t = 0` with state `y0` (bristles as given, usually 0).
@@ -301,15 +316,15 @@ impl Integrator {
                 self.t = t_end;
                 return Ok(());
             }
-            let y1 = self.trial_step(s);
-            match self.earliest_event(s, &y1) {
+            let (y1, mid) = self.trial_step(s);
+            match self.earliest_event(s, &y1, mid) {
                 None => {
-                    self.accept(y1, s, t_end)?;
+                    self.accept(y1, mid, s, t_end)?;
                     return Ok(());
                 }
-                Some((axis, kind, s_hit, y_hit)) => {
+                Some((axis, kind, s_hit, (y_hit, mid_hit))) => {
                     let t_hit = self.t + s_hit;
-                    self.accept(y_hit, s_hit, t_hit)?;
+                    self.accept(y_hit, mid_hit, s_hit, t_hit)?;
                     self.apply_event(axis, kind);
                 }
             }
@@ -339,8 +354,10 @@ impl Integrator {
         })
     }
 
-    /// One ETDRK4 step of length `s` from the current state with the modes held.
-    fn trial_step(&mut self, s: f64) -> [f64; N] {
+    /// One ETDRK4 step of length `s` from the current state with the modes held:
+    /// the end state, and the inertial rates at mid-step from the method's dense
+    /// output (rigid axes only; `None` with a two-mass axis).
+    fn trial_step(&mut self, s: f64) -> Trial {
         self.stats.derivative_evaluations += 4;
         let [drive0, drive_mid, drive_end] = self.stage_torques(s);
         let blocks = if self.has_resonance {
@@ -394,7 +411,8 @@ impl Integrator {
             for j in 0..N {
                 y1[j] += s / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
             }
-            return y1;
+            let mid = Self::dense_mid(m, y0, s, [&k1, &k2, &k3, &k4], &base_mid, &trig);
+            return (y1, mid);
         }
         // Coefficients per component: e^{x/2}, (s/2) phi1(x/2), e^x and the weights.
         let mut e2 = [1.0; N];
@@ -449,7 +467,8 @@ impl Integrator {
         for j in 0..N {
             y1[j] = e[j] * y0[j] + w[j][0] * nu[j] + w[j][1] * (na[j] + nb[j]) + w[j][2] * nc[j];
         }
-        for blk in blocks {
+        let mut mid = None;
+        for blk in blocks.clone() {
             let mut nab = [0.0; N];
             for j in 0..N {
                 nab[j] = na[j] + nb[j];
@@ -459,7 +478,35 @@ impl Integrator {
             blk.apply(Op::W1, &nab, &mut y1);
             blk.apply(Op::W2, &nc, &mut y1);
         }
-        y1
+        if blocks.clone().next().is_none() {
+            // The angles and rates have no linear part: their stages are RK4's.
+            mid = Self::dense_mid(m, y0, s, [&nu, &na, &nb, &nc], &base_mid, &trig);
+        }
+        (y1, mid)
+    }
+
+    /// The inertial rates at mid-step from the stages `k` of a step of length `s`
+    /// from `y0`: the angles and rates by RK4's continuous extension of order 3
+    /// (weights `b(1/2) = (5/24, 1/6, 1/6, -1/24)`: Hairer, Norsett and Wanner,
+    /// *Solving ODEs I*, II.6), local error `O(s^4)`; `None` with a two-mass axis
+    /// (its load rate is in the shaft's linear block).
+    #[inline]
+    fn dense_mid(
+        m: &PlantModel,
+        y0: &[f64; N],
+        s: f64,
+        k: [&[f64; N]; 4],
+        base_mid: &BaseState,
+        trig: &AngleTrig,
+    ) -> Option<[f64; 2]> {
+        if m.resonance(0).is_some() || m.resonance(1).is_some() {
+            return None;
+        }
+        let at = |j: usize| {
+            y0[j] + s * (5.0 / 24.0 * k[0][j] + (k[1][j] + k[2][j]) / 6.0 - k[3][j] / 24.0)
+        };
+        let w = base_mid.projected_rates_sin_cos(trig.sin_cos(0, at(Q)));
+        Some([at(V) + w[0], at(V + 1) + w[1]])
     }
 
     /// The value of an axis's event function at `y` at time `t`: non-negative
@@ -486,8 +533,13 @@ impl Integrator {
 
     /// Finds the earliest event within a trial step of length `s` ending in `y1`:
     /// the axis, the kind, the located step length and the state just past the event.
-    fn earliest_event(&mut self, s: f64, y1: &[f64; N]) -> Option<(usize, Event, f64, [f64; N])> {
-        let mut best: Option<(usize, Event, f64, [f64; N])> = None;
+    fn earliest_event(
+        &mut self,
+        s: f64,
+        y1: &[f64; N],
+        mid: Option<[f64; 2]>,
+    ) -> Option<(usize, Event, f64, Trial)> {
+        let mut best: Option<(usize, Event, f64, Trial)> = None;
         for axis in 0..2 {
             let Some((kind, g1)) = self.event_value(axis, y1, self.t + s) else {
                 continue;
@@ -495,7 +547,7 @@ impl Integrator {
             if g1 >= 0.0 {
                 continue;
             }
-            let (s_hit, y_hit) = self.locate(axis, kind, s, g1, *y1);
+            let (s_hit, y_hit) = self.locate(axis, kind, s, g1, (*y1, mid));
             if best.as_ref().is_none_or(|b| s_hit < b.2) {
                 best = Some((axis, kind, s_hit, y_hit));
             }
@@ -580,8 +632,8 @@ impl Integrator {
         kind: Event,
         s: f64,
         g_end: f64,
-        y_end: [f64; N],
-    ) -> (f64, [f64; N]) {
+        y_end: Trial,
+    ) -> (f64, Trial) {
         let g0 = self
             .event_value(axis, &self.y, self.t)
             .map_or(0.0, |(_, g)| g.max(0.0));
@@ -589,7 +641,7 @@ impl Integrator {
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
         if kind == Event::Reversal
             && self.model.params.friction_model == FrictionModel::Lugre
-            && let Some((m, slope)) = self.reversal_estimate(axis, s, &y_end)
+            && let Some((m, slope)) = self.reversal_estimate(axis, s, &y_end.0)
         {
             // g = direction v falls through zero: its slope is sgn(v0) v'.
             let dg = self.y[V + axis].signum() * slope;
@@ -604,7 +656,7 @@ impl Integrator {
                 }
                 let y_m = self.trial_step(probe);
                 let g_m = self
-                    .event_value(axis, &y_m, self.t + probe)
+                    .event_value(axis, &y_m.0, self.t + probe)
                     .map_or(0.0, |(_, g)| g);
                 if g_m < 0.0 {
                     (hi, g_hi, y_hi) = (probe, g_m, y_m);
@@ -633,7 +685,7 @@ impl Integrator {
             };
             let y_m = self.trial_step(m);
             let g_m = self
-                .event_value(axis, &y_m, self.t + m)
+                .event_value(axis, &y_m.0, self.t + m)
                 .map_or(0.0, |(_, g)| g);
             if g_m < 0.0 {
                 hi = m;
@@ -700,8 +752,15 @@ impl Integrator {
         }
     }
 
-    /// Accepts a step of length `s` ending at `t_new` in state `y1`.
-    fn accept(&mut self, y1: [f64; N], s: f64, t_new: f64) -> Result<(), SimError> {
+    /// Accepts a step of length `s` ending at `t_new` in state `y1`, the
+    /// inertial rates at mid-step `mid` when known.
+    fn accept(
+        &mut self,
+        y1: [f64; N],
+        mid: Option<[f64; 2]>,
+        s: f64,
+        t_new: f64,
+    ) -> Result<(), SimError> {
         self.stats.steps += 1;
         let base1 = if self.base_end.0 == self.t + s {
             self.base_end.1
@@ -716,8 +775,17 @@ impl Integrator {
         } else {
             GyroStep::new(&self.gyro_params, s)
         };
-        for ((g, w0), w1) in self.gyro.iter_mut().zip(self.omega).zip(omega1) {
-            g.advance(&step, w0, w1);
+        match mid {
+            Some(w_mid) => {
+                for i in 0..2 {
+                    self.gyro[i].advance_quadratic(&step, self.omega[i], w_mid[i], omega1[i]);
+                }
+            }
+            None => {
+                for ((g, w0), w1) in self.gyro.iter_mut().zip(self.omega).zip(omega1) {
+                    g.advance(&step, w0, w1);
+                }
+            }
         }
         self.y = y1;
         self.t = t_new;

@@ -146,6 +146,8 @@ impl GyroParams {
 pub struct GyroStep {
     phi: [[f64; 2]; 2],
     offset_s: f64,
+    /// `2 / w_g^2`, s^2 (the lag of a parabolic input's particular solution).
+    lag2_s2: f64,
     step_s: f64,
 }
 
@@ -178,6 +180,7 @@ impl GyroStep {
                 [-w * w * e * s, e * (c - sigma * s)],
             ],
             offset_s: 2.0 * d / w,
+            lag2_s2: 2.0 / (w * w),
             step_s: h,
         }
     }
@@ -217,6 +220,31 @@ impl GyroState {
         let ed1 = p[1][0] * e0 + p[1][1] * ed0;
         self.rate_rad_s = e1 + u1 - step.offset_s * m;
         self.rate_dot_rad_s2 = ed1 + m;
+    }
+
+    /// Advances over one step with the input the parabola through `u0`, `u_mid`
+    /// and `u1` at the step's start, middle and end, exactly.
+    ///
+    /// With `u(t) = u0 + m t + c t^2` the output of eq. (4),
+    /// `g'' + 2 d w g' + w^2 g = w^2 u`, has the particular solution
+    /// `g_p = p0 + p1 t + c t^2`, `p1 = m - 4 d c / w`, `p0 = u0 - 2 c / w^2 - 2 d p1 / w`;
+    /// the rest, `g - g_p`, decays by the step's exact transition. A second-order
+    /// hold: its error is that of the parabola, third order in the step where the
+    /// input is smooth (the first-order hold of [`GyroState::advance`] is second order).
+    #[inline]
+    pub fn advance_quadratic(&mut self, step: &GyroStep, u0: f64, u_mid: f64, u1: f64) {
+        let h = step.step_s;
+        let c = 2.0 * (u1 - 2.0 * u_mid + u0) / (h * h);
+        let m = (u1 - u0) / h - c * h;
+        let p1 = m - 2.0 * step.offset_s * c;
+        let p0 = u0 - step.lag2_s2 * c - step.offset_s * p1;
+        let e0 = self.rate_rad_s - p0;
+        let ed0 = self.rate_dot_rad_s2 - p1;
+        let p = &step.phi;
+        let e1 = p[0][0] * e0 + p[0][1] * ed0;
+        let ed1 = p[1][0] * e0 + p[1][1] * ed0;
+        self.rate_rad_s = e1 + p0 + (p1 + c * h) * h;
+        self.rate_dot_rad_s2 = ed1 + p1 + 2.0 * c * h;
     }
 }
 
@@ -261,6 +289,71 @@ mod tests {
                 (g.rate_rad_s - 1.0).abs() < 1e-9,
                 "damping {d}: final {}",
                 g.rate_rad_s
+            );
+        }
+    }
+
+    /// A parabolic input is followed exactly by the second-order hold, and a
+    /// smooth input (a sine) with an error falling at third order as the step
+    /// halves (the first-order hold: second order): against a fine RK4
+    /// integration of the ODE (an independent method).
+    #[test]
+    fn quadratic_hold_is_exact_for_parabolas_and_third_order_for_sines() {
+        let p = GyroParams::default();
+        let w = p.natural_frequency_rad_s();
+        let d = p.damping;
+        let fine = |u: &dyn Fn(f64) -> f64, t_end: f64| {
+            let f = |t: f64, y: [f64; 2]| [y[1], w * w * (u(t) - y[0]) - 2.0 * d * w * y[1]];
+            let n = 400_000;
+            let h = t_end / n as f64;
+            let mut y = [u(0.0), 0.0];
+            for k in 0..n {
+                let t = k as f64 * h;
+                let k1 = f(t, y);
+                let k2 = f(
+                    t + h / 2.0,
+                    [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+                );
+                let k3 = f(
+                    t + h / 2.0,
+                    [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+                );
+                let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+                for i in 0..2 {
+                    y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+            y[0]
+        };
+        let held = |u: &dyn Fn(f64) -> f64, t_end: f64, n: u32, quadratic: bool| {
+            let h = t_end / f64::from(n);
+            let step = GyroStep::new(&p, h);
+            let mut g = GyroState::settled(u(0.0));
+            for k in 0..n {
+                let t0 = f64::from(k) * h;
+                if quadratic {
+                    g.advance_quadratic(&step, u(t0), u(t0 + h / 2.0), u(t0 + h));
+                } else {
+                    g.advance(&step, u(t0), u(t0 + h));
+                }
+            }
+            g.rate_rad_s
+        };
+        let parabola = |t: f64| 0.2 - 0.5 * t + 3.0 * t * t;
+        let want = fine(&parabola, 0.2);
+        let got = held(&parabola, 0.2, 50, true);
+        assert!((got - want).abs() < 1e-10, "{got} vs {want}");
+        let sine = |t: f64| (60.0 * t).sin();
+        let want = fine(&sine, 0.2);
+        let errs = |q: bool| [25, 50, 100].map(|n| (held(&sine, 0.2, n, q) - want).abs());
+        let (e2, e1) = (errs(true), errs(false));
+        for k in 0..2 {
+            let order2 = (e2[k] / e2[k + 1]).log2();
+            let order1 = (e1[k] / e1[k + 1]).log2();
+            assert!(order2 > 2.7, "quadratic hold order {order2} ({e2:?})");
+            assert!(
+                (1.7..2.3).contains(&order1),
+                "linear hold order {order1} ({e1:?})"
             );
         }
     }
