@@ -184,6 +184,35 @@ impl From<BaseMotion> for BaseTrajectory {
 }
 
 impl BaseTrajectory {
+    /// The base's state at time `t` from `anchor`, this trajectory's state at a
+    /// nearby time `t_a` (from [`BaseTrajectory::at`]; within 1 s, say): equal to
+    /// [`BaseTrajectory::at`] to rounding. The paper's motion (15), one
+    /// sinusoid `A sin(w t + p)` on every angle, is advanced by angle addition:
+    /// `sin(w t_a + p) = a/A` and `cos(w t_a + p) = r/(A w)` are read from the
+    /// anchor's angle `a` and rate `r`, the increment `w (t - t_a)` (at most 0.01
+    /// rad) takes its sine and cosine from their series (truncation below 1e-20),
+    /// so no trigonometric call. Every other motion is evaluated at `t`.
+    #[inline]
+    pub fn at_near(&self, t_s: f64, anchor: &BaseState) -> BaseState {
+        if let BaseTrajectory::Analytic(BaseMotion::PaperEq15) = self {
+            let p = Sinusoid::paper_eq15();
+            let d = p.frequency_rad_s * (t_s - anchor.t_s);
+            if d.abs() <= 0.01 {
+                let s0 = anchor.angles_rad[0] / p.amplitude_rad;
+                let c0 = anchor.body_rates_rad_s[0] / (p.amplitude_rad * p.frequency_rad_s);
+                let d2 = d * d;
+                let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+                let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                let a = p.amplitude_rad * (s0 * cd + c0 * sd);
+                let r = p.amplitude_rad * p.frequency_rad_s * (c0 * cd - s0 * sd);
+                let mut state = body_state([a; 3], [r; 3], Kinematics::AngleRates);
+                state.t_s = t_s;
+                return state;
+            }
+        }
+        self.at(t_s)
+    }
+
     /// The base's state at time `t`. Allocates nothing.
     #[inline]
     pub fn at(&self, t_s: f64) -> BaseState {
@@ -401,6 +430,27 @@ pub(crate) fn body_state(angles: [f64; 3], rates: [f64; 3], kinematics: Kinemati
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Eq. (15) advanced from a nearby anchor equals its direct evaluation to
+    /// rounding (that of the direct evaluation's argument `w t + p`, ~2e-15 at
+    /// `t` = 160 s, times the amplitudes 0.083 rad and 0.0066 rad/s).
+    #[test]
+    fn eq15_from_an_anchor_matches_direct_evaluation() {
+        let b = BaseTrajectory::from(BaseMotion::PaperEq15);
+        for t_a in [0.0, 3.7, 19.6, 80.0, 159.9] {
+            let anchor = b.at(t_a);
+            for dt in [-1e-3, -2.5e-4, 0.0, 1e-7, 1e-4, 5e-4, 1e-3, 0.1, 2.0] {
+                let (near, direct) = (b.at_near(t_a + dt, &anchor), b.at(t_a + dt));
+                assert_eq!(near.t_s, direct.t_s);
+                for k in 0..3 {
+                    let (a, ad) = (near.angles_rad[k], direct.angles_rad[k]);
+                    assert!((a - ad).abs() < 1e-15, "{t_a} + {dt}: {a} vs {ad}");
+                    let (r, rd) = (near.body_rates_rad_s[k], direct.body_rates_rad_s[k]);
+                    assert!((r - rd).abs() < 1e-16, "{t_a} + {dt}: {r} vs {rd}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn eq15_has_the_paper_amplitudes() {

@@ -121,7 +121,21 @@ pub struct Integrator {
     stats: Numerics,
     /// Whether an axis has a two-mass model (its torsion is taken exactly).
     has_resonance: bool,
+    /// The sines and cosines of the current state's angles (and harmonics).
+    trig: AngleTrig,
+    /// A base state from `BaseTrajectory::at` within [`BASE_ANCHOR_S`] of the
+    /// current time: the stages' base states are advanced from it.
+    base_anchor: BaseState,
+    /// The gyro transitions of the two last partial step lengths (the cuts at
+    /// `t_k + d` repeat them every sample).
+    gyro_partial: [GyroStep; 2],
+    /// Which of `gyro_partial` the next new length replaces.
+    gyro_partial_next: usize,
 }
+
+/// The largest distance of a stage's time from the base anchor, s (then the
+/// anchor is evaluated afresh, so the angle addition never chains).
+const BASE_ANCHOR_S: f64 = 2e-3;
 
 /// The drive torques at the stage times of one trial step: start, mid, end.
 type StageTorques = [[f64; 2]; 3];
@@ -153,6 +167,7 @@ impl Integrator {
             }
         });
         let current = [0, 1].map(|i| CurrentLoop::new(&model.params.axes()[i].actuator));
+        let params = model.params;
         Integrator {
             has_resonance: model.resonance(0).is_some() || model.resonance(1).is_some(),
             gyro: omega.map(GyroState::settled),
@@ -170,7 +185,22 @@ impl Integrator {
             current,
             current_t0: 0.0,
             stats: Numerics::default(),
+            trig: AngleTrig::with_harmonics(&y0, &params),
+            base_anchor: base_now,
+            gyro_partial: [GyroStep::new(&gyro_params, step_s); 2],
+            gyro_partial_next: 0,
         }
+    }
+
+    /// The base state at `t`, advanced from the anchor (exact to rounding,
+    /// `BaseTrajectory::at_near`), the anchor renewed when `t` is far from it.
+    #[inline]
+    fn base_at(&mut self, t: f64) -> BaseState {
+        if (t - self.base_anchor.t_s).abs() > BASE_ANCHOR_S {
+            self.base_anchor = self.model.base.at(t);
+            return self.base_anchor;
+        }
+        self.model.base.at_near(t, &self.base_anchor)
     }
 
     /// The drive torque of each axis at the current time (the current loop's
@@ -365,6 +395,9 @@ impl Integrator {
         } else {
             [None, None]
         };
+        let base_mid = self.base_at(self.t + 0.5 * s);
+        let base_end = self.base_at(self.t + s);
+        self.base_end = (self.t + s, base_end);
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
@@ -372,7 +405,7 @@ impl Integrator {
         // best single value over the step (a start-of-step value misses most of the
         // change of lambda during a breakaway).
         // The stages take sin/cos of the angles by angle addition from y0's.
-        let trig = AngleTrig::with_harmonics(y0, &m.params);
+        let trig = self.trig;
         let f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
         let mut y_mid = *y0;
         for j in [V, V + 1, VM, VM + 1] {
@@ -384,9 +417,6 @@ impl Integrator {
         let mut c = [0.0; N];
         c[Z] = -lam[0];
         c[Z + 1] = -lam[1];
-        let base_mid = m.base.at(self.t + 0.5 * s);
-        let base_end = m.base.at(self.t + s);
-        self.base_end = (self.t + s, base_end);
         let blocks = blocks.iter().flatten();
         // N(y) = f(y) - L y
         let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2]| {
@@ -570,7 +600,7 @@ impl Integrator {
         }
         self.stats.derivative_evaluations += 2;
         let m = &self.model;
-        let trig = AngleTrig::with_harmonics(&self.y, &m.params);
+        let trig = self.trig;
         let t1 = self.t + s;
         let base1 = if self.base_end.0 == t1 {
             self.base_end.1
@@ -765,15 +795,27 @@ impl Integrator {
         let base1 = if self.base_end.0 == self.t + s {
             self.base_end.1
         } else {
-            self.model.base.at(t_new)
+            self.base_at(t_new)
         };
-        let omega1 = self.model.inertial_rates_rad_s(&y1, &base1);
+        // The inertial rates at y1 with psi's sine and cosine by angle addition.
+        let w = base1.projected_rates_sin_cos(self.trig.sin_cos(0, y1[Q]));
+        let omega1 = [y1[V] + w[0], y1[V + 1] + w[1]];
         // A nominal step (its length differs from step_s only by the clock's
-        // rounding, ~1e-15 s at t ~ 100 s) reuses the precomputed transition.
+        // rounding, ~1e-15 s at t ~ 100 s) reuses the precomputed transition,
+        // and so does a partial step of one of the two last partial lengths.
         let step = if (s - self.step_s).abs() <= 1e-12 {
             self.gyro_step
+        } else if let Some(g) = self
+            .gyro_partial
+            .iter()
+            .find(|g| (s - g.step_s()).abs() <= 1e-12)
+        {
+            *g
         } else {
-            GyroStep::new(&self.gyro_params, s)
+            let g = GyroStep::new(&self.gyro_params, s);
+            self.gyro_partial[self.gyro_partial_next] = g;
+            self.gyro_partial_next ^= 1;
+            g
         };
         match mid {
             Some(w_mid) => {
@@ -788,6 +830,7 @@ impl Integrator {
             }
         }
         self.y = y1;
+        self.trig = AngleTrig::with_harmonics(&y1, &self.model.params);
         self.t = t_new;
         self.omega = omega1;
         self.base_now = base1;
