@@ -10,7 +10,8 @@
 
 use azel_scenario::builtin;
 
-/// The spec values of a run: (axis, metric, value).
+/// The spec values of a run: (axis, metric, value); empty for a run without
+/// them (open loop).
 fn spec_values(name: &str, step_s: Option<f64>) -> Vec<(String, String, f64)> {
     let mut s = builtin(name)
         .unwrap_or_else(|| panic!("no built-in {name}"))
@@ -32,7 +33,6 @@ fn spec_values(name: &str, step_s: Option<f64>) -> Vec<(String, String, f64)> {
             }
         }
     }
-    assert!(!v.is_empty(), "{name}: no spec value");
     v
 }
 
@@ -50,6 +50,7 @@ fn max_rel(a: &[(String, String, f64)], b: &[(String, String, f64)]) -> f64 {
 /// distance to the converged values.
 fn study(name: &str) -> f64 {
     let default = spec_values(name, None);
+    assert!(!default.is_empty(), "{name}: no spec value");
     let h0 = builtin(name).unwrap().load().unwrap().simulation.step_s;
     let mut prev = default.clone();
     let mut h = h0;
@@ -90,4 +91,35 @@ fn fig8_position_steps_default_step_within_0_1_percent() {
 #[test]
 fn comparison_friction_comp_lugre_default_step_within_0_1_percent() {
     assert!(study("comparison-friction-comp-lugre") < 1e-3);
+}
+
+/// The other built-in scenarios, for the record (issue 14 asks it of every
+/// built-in; this one prints, it does not assert): `cargo test -p azel-scenario
+/// --test step_convergence -- --ignored --nocapture`.
+#[test]
+#[ignore = "a report of every other built-in scenario (minutes)"]
+fn other_builtins_report() {
+    let paper = [
+        "fig8-position-steps",
+        "fig10-inertial-static",
+        "fig10-inertial-lugre",
+        "comparison-friction-comp-lugre",
+    ];
+    for b in azel_scenario::builtins() {
+        let name = b.name;
+        if paper.contains(&name) || spec_values(name, None).is_empty() {
+            continue;
+        }
+        match std::panic::catch_unwind(|| study(name)) {
+            Ok(off) => eprintln!(
+                "REPORT {name}: default within {off:.2e} of converged: {}",
+                if off < 1e-3 {
+                    "within 0.1 %"
+                } else {
+                    "OUTSIDE 0.1 %"
+                }
+            ),
+            Err(_) => eprintln!("REPORT {name}: did not converge within 6 halvings"),
+        }
+    }
 }
