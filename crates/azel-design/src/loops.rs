@@ -521,18 +521,8 @@ pub fn position_filtered(
         rows.push(e.scaled(t));
     }
     let u = filter_rows(&cmd, u_raw, n + usize::from(has_i), size, &mut rows);
-    let mut update = DMatrix::zeros(m, size);
-    let mut update_ref = DVector::zeros(m);
-    for (j, r) in rows.iter().enumerate() {
-        update.row_mut(j).copy_from(&r.0);
-        update_ref[j] = r.1;
-    }
-    let law = Law {
-        u_row: u.0,
-        u_ref: u.1,
-        update,
-        update_ref,
-    };
+    debug_assert_eq!(rows.len(), m);
+    let law = Law::from_signals(u, &rows, size);
     let mut q = RowDVector::zeros(n);
     q[n - 1] = 1.0;
     close(a, b, q, timing, &law)
@@ -542,6 +532,25 @@ pub fn position_filtered(
 /// reference's coefficient.
 #[derive(Debug, Clone)]
 struct Sig(RowDVector<f64>, f64);
+
+impl Law {
+    /// The law whose command is the signal `u` and whose state updates are the
+    /// signals `rows`, one per controller state, over `size` loop states.
+    fn from_signals(u: Sig, rows: &[Sig], size: usize) -> Law {
+        let mut update = DMatrix::zeros(rows.len(), size);
+        let mut update_ref = DVector::zeros(rows.len());
+        for (j, r) in rows.iter().enumerate() {
+            update.row_mut(j).copy_from(&r.0);
+            update_ref[j] = r.1;
+        }
+        Law {
+            u_row: u.0,
+            u_ref: u.1,
+            update,
+            update_ref,
+        }
+    }
+}
 
 impl Sig {
     fn scaled(&self, k: f64) -> Sig {
@@ -698,18 +707,8 @@ pub fn rate_loops_filtered(
     }
     rows.extend(filter_updates_c);
     rows.extend(filter_updates_g);
-    let mut update = DMatrix::zeros(m, size);
-    let mut update_ref = DVector::zeros(m);
-    for (j, r) in rows.iter().enumerate() {
-        update.row_mut(j).copy_from(&r.0);
-        update_ref[j] = r.1;
-    }
-    let law = Law {
-        u_row: u.0,
-        u_ref: u.1,
-        update,
-        update_ref,
-    };
+    debug_assert_eq!(rows.len(), m);
+    let law = Law::from_signals(u, &rows, size);
     close(a, b, load, timing, &law)
 }
 

@@ -5,7 +5,7 @@
 //! samples for a duration `D` at the control rate `f_c`, `N s` integration steps
 //! for `s` steps per sample, and `floor(N / m) + 2` trace rows for one row every
 //! `m = f_c / f_trace` samples (plus the final state). The trace holds
-//! `rows × 21` `f64` values (8 bytes each), preallocated before the loop; the CSV
+//! `rows × 22` `f64` values (one per [`TRACE_COLUMNS`] entry, 8 bytes each), preallocated before the loop; the CSV
 //! is estimated at [`CSV_BYTES_PER_VALUE`] bytes per value.
 //!
 //! [`Limits`] are the defaults past which the CLI refuses a run (exit 2) unless a
@@ -24,7 +24,7 @@ use crate::{RunSpec, SimError};
 /// `coasting-frictionless` (zeros in the friction columns).
 pub const CSV_BYTES_PER_VALUE: u64 = 20;
 
-/// Bytes of one trace row in memory (21 `f64`).
+/// Bytes of one trace row in memory (one `f64` per trace column).
 pub const TRACE_ROW_BYTES: u64 = (TRACE_COLUMNS.len() * std::mem::size_of::<f64>()) as u64;
 
 /// The cost of one run, before it runs.
@@ -186,16 +186,17 @@ mod tests {
 
     #[test]
     fn counts_follow_the_sample_loop() {
-        // 10,000 s at 1 kHz, a row per sample: 10^7 samples, 10^7 + 2 rows of 21 f64.
+        // 10,000 s at 1 kHz, a row per sample: 10^7 samples, 10^7 + 2 rows of 22 f64
+        // (time, 20 signals and the mission segment).
         let e = estimate(&spec(10_000.0)).expect("estimate");
         assert_eq!(e.samples, 10_000_000);
         assert_eq!(e.trace_rows, 10_000_002);
-        assert_eq!(e.trace_bytes, 10_000_002 * 21 * 8);
+        assert_eq!(e.trace_bytes, 10_000_002 * 22 * 8);
         assert_eq!(
             e.integration_steps,
             10_000_000 * u64::from(spec(1.0).simulation.steps_per_sample())
         );
-        // That trace (1.68 GB) is past the default 1 GiB cap.
+        // That trace (1.76 GB) is past the default 1 GiB cap.
         assert!(matches!(
             e.exceeded(&Limits::default()),
             Some(Exceeded::TraceMemory { .. })

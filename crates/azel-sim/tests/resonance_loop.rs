@@ -207,9 +207,11 @@ fn position_loop_with_mode_and_notch_matches_the_design_model() {
     let coarse = position_mismatch(2.5e-4);
     let fine = position_mismatch(1.25e-4);
     eprintln!("position: max |sim - model| / step = {coarse:.2e} (h = T/4), {fine:.2e} (h = T/8)");
-    assert!(fine < 2e-4, "{fine:.3e}");
-    assert!(
-        fine <= coarse,
-        "converges to the model: {coarse:.3e} -> {fine:.3e}"
-    );
+    // Friction off, the shaft taken exactly by its matrix exponential and the drive
+    // held between samples: the simulation is the sampled model itself, at either
+    // step, to rounding (about 6e-15 of the step). Halving the step then only
+    // reshuffles the rounding, so there is no convergence to check.
+    for (h, e) in [("T/4", coarse), ("T/8", fine)] {
+        assert!(e < 1e-12, "h = {h}: {e:.3e}");
+    }
 }

@@ -100,10 +100,11 @@ pub(crate) fn check_run(name: &str, e: &Estimate, limits: &Limits) -> Result<(),
             estimate as f64 / 1e6
         ),
         Exceeded::TraceMemory { estimate, limit } => format!(
-            "the trace ({} rows of 21 values) needs {} of memory, past the cap of {}; lower \
+            "the trace ({} rows of {} values) needs {} of memory, past the cap of {}; lower \
              `simulation.trace_rate_hz` (the trace keeps one row per control_rate_hz / \
              trace_rate_hz samples) or `duration_s`, or pass --max-trace-mb {} to run it",
             e.trace_rows,
+            azel_sim::run::TRACE_COLUMNS.len(),
             mb(estimate),
             mb(limit),
             estimate.div_ceil(1 << 20)

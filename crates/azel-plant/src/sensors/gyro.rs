@@ -293,6 +293,32 @@ mod tests {
         }
     }
 
+    /// The gyro's ODE (4), `y'' = w^2 (u - y) - 2 d w y'`, by classical RK4 in `n`
+    /// steps from rest at `u(0)`: the independent reference of the hold tests.
+    fn reference_rk4(p: &GyroParams, u: &dyn Fn(f64) -> f64, t_end: f64, n: u32) -> [f64; 2] {
+        let (w, d) = (p.natural_frequency_rad_s(), p.damping);
+        let f = |t: f64, y: [f64; 2]| [y[1], w * w * (u(t) - y[0]) - 2.0 * d * w * y[1]];
+        let h = t_end / f64::from(n);
+        let mut y = [u(0.0), 0.0];
+        for k in 0..n {
+            let t = f64::from(k) * h;
+            let k1 = f(t, y);
+            let k2 = f(
+                t + h / 2.0,
+                [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
+            );
+            let k3 = f(
+                t + h / 2.0,
+                [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
+            );
+            let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
+            for i in 0..2 {
+                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    }
+
     /// A parabolic input is followed exactly by the second-order hold, and a
     /// smooth input (a sine) with an error falling at third order as the step
     /// halves (the first-order hold: second order): against a fine RK4
@@ -300,31 +326,7 @@ mod tests {
     #[test]
     fn quadratic_hold_is_exact_for_parabolas_and_third_order_for_sines() {
         let p = GyroParams::default();
-        let w = p.natural_frequency_rad_s();
-        let d = p.damping;
-        let fine = |u: &dyn Fn(f64) -> f64, t_end: f64| {
-            let f = |t: f64, y: [f64; 2]| [y[1], w * w * (u(t) - y[0]) - 2.0 * d * w * y[1]];
-            let n = 400_000;
-            let h = t_end / n as f64;
-            let mut y = [u(0.0), 0.0];
-            for k in 0..n {
-                let t = k as f64 * h;
-                let k1 = f(t, y);
-                let k2 = f(
-                    t + h / 2.0,
-                    [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
-                );
-                let k3 = f(
-                    t + h / 2.0,
-                    [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
-                );
-                let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-                for i in 0..2 {
-                    y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-            }
-            y[0]
-        };
+        let fine = |u: &dyn Fn(f64) -> f64, t_end: f64| reference_rk4(&p, u, t_end, 400_000)[0];
         let held = |u: &dyn Fn(f64) -> f64, t_end: f64, n: u32, quadratic: bool| {
             let h = t_end / f64::from(n);
             let step = GyroStep::new(&p, h);
@@ -363,27 +365,8 @@ mod tests {
     #[test]
     fn ramp_input_matches_fine_rk4() {
         let p = GyroParams::default();
-        let w = p.natural_frequency_rad_s();
-        let d = p.damping;
         let slope = 0.37;
-        let f = |t: f64, y: [f64; 2]| [y[1], w * w * (slope * t - y[0]) - 2.0 * d * w * y[1]];
-        let (mut y, h) = ([0.0, 0.0], 1e-6);
-        for k in 0..200_000 {
-            let t = k as f64 * h;
-            let k1 = f(t, y);
-            let k2 = f(
-                t + h / 2.0,
-                [y[0] + h / 2.0 * k1[0], y[1] + h / 2.0 * k1[1]],
-            );
-            let k3 = f(
-                t + h / 2.0,
-                [y[0] + h / 2.0 * k2[0], y[1] + h / 2.0 * k2[1]],
-            );
-            let k4 = f(t + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-            for i in 0..2 {
-                y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
-        }
+        let y = reference_rk4(&p, &|t| slope * t, 0.2, 200_000);
         let step = GyroStep::new(&p, 2e-3);
         let mut g = GyroState::default();
         for k in 0..100 {

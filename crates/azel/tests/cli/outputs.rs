@@ -177,7 +177,7 @@ fn runs_past_their_caps_exit_2_with_the_estimate_and_the_way_up() {
         .stderr_has("1000000000 controller samples")
         .stderr_has("--max-samples 1000000000")
         .stderr_has("duration_s");
-    // 7,000 s traced at 1 kHz: 1.18 GB of trace.
+    // 7,000 s traced at 1 kHz: 7e6 rows of 22 values, 1.23 GB of trace.
     d.write(
         "dense.toml",
         &base
@@ -186,7 +186,7 @@ fn runs_past_their_caps_exit_2_with_the_estimate_and_the_way_up() {
     );
     d.azel(&["run", "dense.toml", "--out", "o"])
         .code(2)
-        .stderr_has("1176 MB of memory")
+        .stderr_has("7000002 rows of 22 values) needs 1232 MB of memory")
         .stderr_has("simulation.trace_rate_hz")
         .stderr_has("--max-trace-mb");
     d.azel(&[
