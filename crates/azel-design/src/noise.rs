@@ -90,12 +90,7 @@ pub fn cascade_pointing(
     timing: Timing,
 ) -> Result<SampledClosedLoop, DesignError> {
     let t = timing.sample_time_s;
-    let (a3, b3) = rate_and_gyro(a, b, gyro);
-    let mut pa = DMatrix::zeros(4, 4);
-    pa.view_mut((0, 0), (3, 3)).copy_from(&a3);
-    pa[(3, 0)] = 1.0;
-    let mut pb = DVector::zeros(4);
-    pb.rows_mut(0, 3).copy_from(&b3);
+    let (pa, pb) = rate_gyro_and_angle(a, b, gyro);
     // Over [v, g, gdot, phi, x_i, x_o].
     let law = cascade_law([inner_kp, inner_ki], [outer_kp, outer_ki], t, 4);
     close(
@@ -169,12 +164,7 @@ pub fn cascade_noise_path(
     rate: RateMeasurement,
     entry: NoiseEntry,
 ) -> Result<SampledClosedLoop, DesignError> {
-    let (a3, b3) = rate_and_gyro(a, b, gyro);
-    let mut pa = DMatrix::zeros(4, 4);
-    pa.view_mut((0, 0), (3, 3)).copy_from(&a3);
-    pa[(3, 0)] = 1.0;
-    let mut pb = DVector::zeros(4);
-    pb.rows_mut(0, 3).copy_from(&b3);
+    let (pa, pb) = rate_gyro_and_angle(a, b, gyro);
     let law = noise_law(inner, outer, timing.sample_time_s, rate, entry);
     close(
         pa,
@@ -365,6 +355,18 @@ pub fn band_mean_square(
         sum += if i % 2 == 1 { 4.0 } else { 2.0 } * g(i);
     }
     sum * du / 3.0
+}
+
+/// The rate-and-gyro plant `[v, g, gdot]` of [`rate_and_gyro`] with the angle
+/// `phi` (`phi' = v`) as a fourth state: the pointing error the noise drives.
+fn rate_gyro_and_angle(a: f64, b: f64, gyro: &GyroParams) -> (DMatrix<f64>, DVector<f64>) {
+    let (a3, b3) = rate_and_gyro(a, b, gyro);
+    let mut pa = DMatrix::zeros(4, 4);
+    pa.view_mut((0, 0), (3, 3)).copy_from(&a3);
+    pa[(3, 0)] = 1.0;
+    let mut pb = DVector::zeros(4);
+    pb.rows_mut(0, 3).copy_from(&b3);
+    (pa, pb)
 }
 
 #[cfg(test)]
