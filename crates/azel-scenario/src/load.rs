@@ -14,7 +14,10 @@
 //!    merging the fields of one kind into another would make no sense;
 //! 4. deserialize the merged document strictly (every struct denies unknown fields),
 //!    tracking the field path of a failure with `serde_path_to_error`;
-//! 5. run [`Scenario::validate`] (every table, `[control]` included).
+//! 5. a file that names no `simulation.step_s` gets the step its plant and
+//!    rate need (`SimulationSettings::default_step_s`: one step per sample for
+//!    rigid axes);
+//! 6. run [`Scenario::validate`] (every table, `[control]` included).
 //!
 //! Steps 1, 2 and 4 are [`Source`], which campaign files reuse.
 //!
@@ -94,6 +97,14 @@ pub fn load_str_in(
     let mut scenario: Scenario = src
         .deserialize_table(merged)
         .map_err(ScenarioError::Input)?;
+    let names_step = src
+        .user
+        .get("simulation")
+        .and_then(toml::Value::as_table)
+        .is_some_and(|t| t.contains_key("step_s"));
+    if !names_step {
+        scenario.simulation.step_s = scenario.simulation.default_step_s(&scenario.plant);
+    }
     scenario
         .validate()
         .map_err(|e| ScenarioError::Input(src.field_error(&e)))?;

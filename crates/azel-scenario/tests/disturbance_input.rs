@@ -1,6 +1,7 @@
 //! The disturbance tables of `[plant.AXIS.disturbance]` load, round-trip, and are
 //! refused at their place when out of range (including an end stop too stiff for
-//! the plant step, `sqrt(k/J) step_s <= 0.5`).
+//! the plant step a file names, `sqrt(k/J) step_s <= 0.5`; the default step
+//! shortens for it).
 
 use azel_scenario::load_str;
 
@@ -51,9 +52,9 @@ fn bad_disturbances_are_located() {
         e.starts_with("d.toml:5:13: plant.elevation.disturbance.end_stops.upper_rad = 0.5"),
         "{e}"
     );
-    let e = err(
-        "[plant.elevation.disturbance.end_stops]\nlower_rad = -1.0\nupper_rad = 0.5\nstiffness_nm_per_rad = 1e8\n",
-    );
+    // Too stiff for the step the file names: refused.
+    let stiff = "[plant.elevation.disturbance.end_stops]\nlower_rad = -1.0\nupper_rad = 0.5\nstiffness_nm_per_rad = 1e8\n";
+    let e = err(&format!("{stiff}[simulation]\nstep_s = 1e-3\n"));
     assert!(
         e.starts_with(
             "d.toml:6:24: plant.elevation.disturbance.end_stops.stiffness_nm_per_rad = 1e8"
@@ -61,6 +62,11 @@ fn bad_disturbances_are_located() {
         "{e}"
     );
     assert!(e.contains("resolves the contact"), "{e}");
+    // Without a step the default is short enough: the least whole division of
+    // the sample with sqrt(k / J) h <= 0.5 (J = I_yy2 = 20 kg m^2: 2236 rad/s,
+    // h <= 0.2236 ms, so T/5).
+    let s = load_str(&format!("{HEAD}{stiff}"), "d.toml").expect("loads");
+    assert_eq!(s.simulation.step_s, 1e-3 / 5.0);
     let e = err("[plant.elevation.disturbance.cabel]\nstiffness_nm_per_rad = 1.0\n");
     assert!(e.contains("did you mean `cable`?"), "{e}");
 }

@@ -7,16 +7,35 @@
 //! the default run must then be within 1e-3 relative of it. Everything else
 //! (controller, sample rate, delay, seed, base motion) stays as the scenario says,
 //! so the only difference between the runs is the plant integrator's step.
+//!
+//! Every other built-in is held to the same bound. A run that quantizes a signal
+//! of its loop (a gyro's resolution, encoder counts, DAC bits) is a
+//! discontinuous function of the state: any change of the trajectory, however
+//! small, flips some quantizer decisions, each an LSB's kick, so its spec values
+//! converge with the step only statistically (`uav-camera-gimbal` moved by
+//! 1.3-2.8 % per halving down to 7.8 us). For those the engine's accuracy is
+//! shown on the same scenario with its quantizers off (within 0.1 %), and the
+//! quantized run's step dependence is bounded: the spread of its values over
+//! four step halvings is below 0.5 %, or for a chaotic run at most twice their
+//! spread under initial angles moved by 1e-12 rad at the default step (the
+//! run's own sensitivity, which no integrator can beat). Measured: the
+//! consumer-MEMS paper run 2.4e-3 over the halvings (1.7e-7 over the starts),
+//! tactical 2.5e-4; `uav-camera-gimbal` is chaotic, 4.6 % over the halvings and
+//! 5.8 % over starts 1e-12 rad apart: its verdict is resolved to a few percent.
 
-use azel_scenario::builtin;
+use azel_scenario::{Scenario, builtin};
 
-/// The spec values of a run: (axis, metric, value); empty for a run without
-/// them (open loop).
-fn spec_values(name: &str, step_s: Option<f64>) -> Vec<(String, String, f64)> {
-    let mut s = builtin(name)
+fn load(name: &str) -> Scenario {
+    builtin(name)
         .unwrap_or_else(|| panic!("no built-in {name}"))
         .load()
-        .expect("loads");
+        .expect("loads")
+}
+
+/// The spec values of a run at step `step_s` (the scenario's own when `None`):
+/// (axis, metric, value); empty for a run without them (open loop).
+fn values_of(scenario: &Scenario, step_s: Option<f64>) -> Vec<(String, String, f64)> {
+    let mut s = scenario.clone();
     if let Some(h) = step_s {
         s.simulation.step_s = h;
     }
@@ -49,14 +68,18 @@ fn max_rel(a: &[(String, String, f64)], b: &[(String, String, f64)]) -> f64 {
 /// Halves the step until converged; returns the default run's largest relative
 /// distance to the converged values.
 fn study(name: &str) -> f64 {
-    let default = spec_values(name, None);
+    study_of(name, &load(name))
+}
+
+fn study_of(name: &str, scenario: &Scenario) -> f64 {
+    let default = values_of(scenario, None);
     assert!(!default.is_empty(), "{name}: no spec value");
-    let h0 = builtin(name).unwrap().load().unwrap().simulation.step_s;
+    let h0 = scenario.simulation.step_s;
     let mut prev = default.clone();
     let mut h = h0;
     for _ in 0..6 {
         h *= 0.5;
-        let next = spec_values(name, Some(h));
+        let next = values_of(scenario, Some(h));
         let change = max_rel(&prev, &next);
         eprintln!(
             "{name}: step {h:.3e} s: halving changed the spec values by {change:.2e}; {next:?}"
@@ -93,33 +116,89 @@ fn comparison_friction_comp_lugre_default_step_within_0_1_percent() {
     assert!(study("comparison-friction-comp-lugre") < 1e-3);
 }
 
-/// The other built-in scenarios, for the record (issue 14 asks it of every
-/// built-in; this one prints, it does not assert): `cargo test -p azel-scenario
-/// --test step_convergence -- --ignored --nocapture`.
+/// Turns off every quantizer of the loop's signals; whether any was on.
+fn quantizers_off(s: &mut Scenario) -> bool {
+    let mut any = false;
+    let g = &mut s.sensors.gyro;
+    if g.error_spec().resolution_rad_s > 0.0 {
+        g.resolution_rad_s = Some(0.0);
+        any = true;
+    }
+    if s.sensors.encoder.counts_per_rev != 0 {
+        s.sensors.encoder.counts_per_rev = 0;
+        any = true;
+    }
+    for axis in [&mut s.plant.azimuth, &mut s.plant.elevation] {
+        if axis.actuator.command_bits != 0 {
+            axis.actuator.command_bits = 0;
+            any = true;
+        }
+    }
+    any
+}
+
+/// Every built-in besides the paper's four (issue 14 asks it of every
+/// built-in): within 0.1 % of its step-converged values, a quantized one with
+/// its quantizers off, and its quantized values within 0.5 % over four
+/// halvings or, if chaotic, no more step-dependent than start-dependent
+/// (module docs).
 #[test]
-#[ignore = "a report of every other built-in scenario (minutes)"]
-fn other_builtins_report() {
+fn every_other_builtin_within_0_1_percent() {
     let paper = [
         "fig8-position-steps",
         "fig10-inertial-static",
         "fig10-inertial-lugre",
         "comparison-friction-comp-lugre",
     ];
+    let mut failures = Vec::new();
     for b in azel_scenario::builtins() {
         let name = b.name;
-        if paper.contains(&name) || spec_values(name, None).is_empty() {
+        if paper.contains(&name) {
             continue;
         }
-        match std::panic::catch_unwind(|| study(name)) {
-            Ok(off) => eprintln!(
-                "REPORT {name}: default within {off:.2e} of converged: {}",
-                if off < 1e-3 {
-                    "within 0.1 %"
-                } else {
-                    "OUTSIDE 0.1 %"
-                }
-            ),
-            Err(_) => eprintln!("REPORT {name}: did not converge within 6 halvings"),
+        let scenario = load(name);
+        if values_of(&scenario, None).is_empty() {
+            continue;
+        }
+        let mut smooth = scenario.clone();
+        let quantized = quantizers_off(&mut smooth);
+        let off = study_of(name, &smooth);
+        eprintln!(
+            "{name}{}: default within {off:.2e} of converged",
+            if quantized { " (quantizers off)" } else { "" }
+        );
+        if off >= 1e-3 {
+            failures.push(format!("{name}: {off:.2e}"));
+        }
+        if quantized {
+            let spread = |runs: &[Vec<(String, String, f64)>]| {
+                runs.iter()
+                    .flat_map(|a| runs.iter().map(move |b| max_rel(a, b)))
+                    .fold(0.0, f64::max)
+            };
+            let h0 = scenario.simulation.step_s;
+            let steps: Vec<_> = (0..5)
+                .map(|k| values_of(&scenario, Some(h0 / f64::from(1 << k))))
+                .collect();
+            let moved: Vec<_> = (0..5)
+                .map(|k| {
+                    let mut s = scenario.clone();
+                    s.initial.psi_rad += 1e-12 * f64::from(k);
+                    s.initial.theta_rad -= 1e-12 * f64::from(k);
+                    values_of(&s, None)
+                })
+                .collect();
+            let (by_step, by_start) = (spread(&steps), spread(&moved));
+            eprintln!(
+                "{name} (quantized): spread over four halvings {by_step:.2e}, over \
+                 1e-12 rad starts {by_start:.2e}"
+            );
+            if by_step > (2.0 * by_start).max(5e-3) {
+                failures.push(format!(
+                    "{name} quantized: step spread {by_step:.2e} > max(2 x {by_start:.2e}, 0.5 %)"
+                ));
+            }
         }
     }
+    assert!(failures.is_empty(), "{failures:?}");
 }

@@ -5,7 +5,8 @@
 //!   default step (0.5 ms, two steps per 1 kHz sample) under commands of a few volts
 //!   (sines that reverse both axes), with derivative evaluations per second;
 //! - the paper's 160 s inertial LuGre scenario (`fig10-inertial-lugre`) closed
-//!   loop: sensors, controller step and plant, as `simulate` runs it, and the
+//!   loop at its default step (one per sample, the command taking effect 0.1 ms
+//!   into it): sensors, controller step and plant, as `simulate` runs it, and the
 //!   whole `simulate` call (trace and metrics included);
 //! - the same scenario with error sources on, each group's cost relative to the
 //!   ideal run printed as a ratio of the best of several CPU times of interleaved
@@ -125,20 +126,26 @@ fn actuator_errors_on(s: &mut Scenario) {
     }
 }
 
-/// The closed sample loop of a scenario (no trace): sensors, controller, plant.
+/// The closed sample loop of a scenario (no trace): sensors, controller, plant,
+/// each command taking effect after the computation delay as `simulate` applies
+/// it.
 fn run_closed_loop(s: &RunSpec) -> f64 {
     let mut cl = ClosedLoop::new(s.closed_loop().unwrap()).unwrap();
     let mut it = integrator_for(s);
     let mut sensing = Sensing::new(s).unwrap();
     let period = s.simulation.sample_period_s();
     let steps = s.simulation.steps_per_sample();
+    let delay = s.simulation.computation_delay_s;
     let n = (s.duration_s / period).round() as u64;
+    let mut held = [0.0; 2];
     let before = ALLOCS.load(Ordering::Relaxed);
     for k in 0..n {
-        let t = k as f64 * period;
+        let t = k as f64 / s.simulation.control_rate_hz;
         let meas = sensing.measure(s, &it);
         let u = realize_command(s, cl.command(t, &meas));
-        it.advance(u, t, steps).unwrap();
+        it.advance_steps_switching([held, u], t + delay, t, 1, steps)
+            .unwrap();
+        held = u;
     }
     let allocs = ALLOCS.load(Ordering::Relaxed) - before;
     assert_eq!(allocs, 0, "the closed sample loop allocated {allocs} times");

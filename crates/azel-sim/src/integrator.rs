@@ -37,6 +37,29 @@
 //! whatever `w_c h`), and the method keeps its order elsewhere. An ideal current
 //! loop (`T = T_c` at once) takes no exponential.
 //!
+//! **A command change inside a step.** The computation delay puts each new
+//! command at `t_k + d`, inside a step; the step is not cut there. The drive
+//! torque over the step is a known function of time, `T(t)`: the current loop's
+//! lag towards the old target until the change, then towards the new one from
+//! the torque reached (a jump with an ideal loop). Its exact response on a
+//! rigid axis, `u(t) = int_0^t T / J` (rate) and `U(t) = int_0^t (t - s) T(s) ds / J`
+//! (angle, and the inertial angle it integrates into), closed forms in
+//! `phi_1`, `phi_2` per piece, is taken out of the state: the step integrates
+//! the shifted variables `v - u`, `q - U`, `phi - U`, whose right-hand side
+//! (friction, coupling, base) reads the true state `shifted + (U, u)` at each
+//! stage and no longer holds the torque's jump (`J` frozen at the step's
+//! start; its change within a step is second order). A frictionless rigid axis
+//! is therefore exact whatever `d` (`tests/timing.rs`: the design's delayed ZOH
+//! to rounding), and the default step can be the whole sample (one step per
+//! sample where cutting took two). The friction still sees a velocity with a
+//! kink at `t_k + d`, inside the step: the kink's local error makes the
+//! method's order 2 there (observed 1.8-3.7 in `tests/jitter.rs`), at a size
+//! that keeps every paper scenario within 0.1 % of its step-converged spec
+//! values at one step per sample (`azel-scenario/tests/step_convergence.rs`).
+//! A static-law axis held stuck takes no shift (the drive does not move it);
+//! a two-mass axis cuts the step at the change instead (its shaft's linear
+//! block takes matrix weights, which the shift does not fit).
+//!
 //! **Two-mass axes** (`azel_plant::resonance`): the shaft's torsional oscillator
 //! (the twist `q_m - q` and its rate) is a second linear part, a 2x2 block per
 //! axis frozen at the step's start (load inertia at the start's elevation; the
@@ -52,7 +75,11 @@
 //! **Gyros** are advanced by their exact discretization over each accepted step,
 //! the true inertial rate held as the parabola through its values at the step's
 //! start, middle and end (`GyroState::advance_quadratic`), the middle value from
-//! RK4's continuous extension of order 3 (free: the step's own stages). The
+//! RK4's continuous extension of order 3 (free: the step's own stages). Where
+//! the command changes inside the step the rate has a kink there, so the gyro
+//! takes two parabolas, on each side of the change, through the continuous
+//! extension at their middles and at the change (plus the drive's exact
+//! response `u`): exact for a piecewise-linear rate, as the timing test needs. The
 //! error is third order in the step where the rate is smooth; events cut the
 //! steps where it is not. The first-order hold used before (second order) was
 //! the cause of the 0.6 % step error of the static-friction pointing at the
@@ -72,7 +99,7 @@ use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
 
 use crate::phi::{phi123, phi123_with_expm1};
-use crate::plant_model::{AngleTrig, AxisMode, N, PlantModel, Q, V, VM, Z};
+use crate::plant_model::{AngleTrig, AxisMode, N, PHI, PlantModel, Q, V, VM, Z};
 use crate::torsion::{Op, TorsionBlock};
 use crate::{Numerics, SimError};
 
@@ -118,6 +145,9 @@ pub struct Integrator {
     current: [CurrentLoop; 2],
     /// The instant the held torque command last changed, s.
     current_t0: f64,
+    /// A command change inside the coming steps (the computation delay's
+    /// instant `t_k + d`): at that time the drive targets become these, N m.
+    pending: Option<(f64, [f64; 2])>,
     stats: Numerics,
     /// Whether an axis has a two-mass model (its torsion is taken exactly).
     has_resonance: bool,
@@ -137,12 +167,102 @@ pub struct Integrator {
 /// anchor is evaluated afresh, so the angle addition never chains).
 const BASE_ANCHOR_S: f64 = 2e-3;
 
+/// One axis's drive torque over a step in which its target changes: the
+/// current loop's lag towards `old_nm` from `start_nm` on `[0, a_s)`, then
+/// towards `new_nm` from `switch_nm` (the torque reached at `a_s`), time from
+/// the step's start.
+#[derive(Debug, Clone, Copy)]
+struct SwitchingTorque {
+    rate_per_s: f64,
+    a_s: f64,
+    start_nm: f64,
+    old_nm: f64,
+    switch_nm: f64,
+    new_nm: f64,
+}
+
+impl SwitchingTorque {
+    /// The moments of one exponential piece `T_c + D e^{-w t}` of length `l`:
+    /// `(int_0^l T, int_0^l (l - t) T)`.
+    #[inline]
+    fn piece(&self, target: f64, start: f64, l: f64) -> (f64, f64) {
+        if l <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let d = if self.rate_per_s.is_infinite() {
+            0.0
+        } else {
+            start - target
+        };
+        if d == 0.0 {
+            return (target * l, 0.5 * target * l * l);
+        }
+        let [p1, p2, _] = phi123(-self.rate_per_s * l);
+        (
+            target * l + d * l * p1,
+            0.5 * target * l * l + d * l * l * p2,
+        )
+    }
+
+    /// The torque at `x` after the step's start, N m.
+    #[inline]
+    fn at(&self, x: f64) -> f64 {
+        let (target, start, e) = if x < self.a_s {
+            (self.old_nm, self.start_nm, x)
+        } else {
+            (self.new_nm, self.switch_nm, x - self.a_s)
+        };
+        if self.rate_per_s.is_infinite() {
+            return target;
+        }
+        target + (start - target) * (-self.rate_per_s * e).exp()
+    }
+
+    /// `(int_0^x T, int_0^x (x - t) T)`.
+    #[inline]
+    fn moments(&self, x: f64) -> (f64, f64) {
+        let a = self.a_s.min(x);
+        let (i0a, i1a) = self.piece(self.old_nm, self.start_nm, a);
+        let (i0b, i1b) = self.piece(self.new_nm, self.switch_nm, x - a);
+        (i0a + i0b, (x - a) * i0a + i1a + i1b)
+    }
+}
+
+/// The drive's exact response over a step in which the command changes, at
+/// the stage times `k` = start, mid, end: the torque `T(t_k)`, N m, the angle
+/// `int_0^t (t - u) T du / J` (rad) and rate `int_0^t T du / J` (rad/s) it adds
+/// (`J` the axis's inertia at the step's start).
+#[derive(Debug, Clone, Copy)]
+struct DriveShift {
+    /// The change's instant after the step's start, s.
+    a_s: f64,
+    torque: StageTorques,
+    /// At the stage times, then at `a/2`, `a`, `(a + s)/2` (the gyro's split).
+    angle: [[f64; 2]; 6],
+    rate: [[f64; 2]; 6],
+    inertia: [f64; 2],
+}
+
 /// The drive torques at the stage times of one trial step: start, mid, end.
 type StageTorques = [[f64; 2]; 3];
 
-/// A trial step's end state and its inertial rates at mid-step (rad/s; `None`
-/// with a two-mass axis).
-type Trial = ([f64; N], Option<[f64; 2]>);
+/// A trial step's end state and what its gyros are fed.
+type Trial = ([f64; N], GyroInput);
+
+/// The true inertial rate over a trial step as the gyros are fed it, between
+/// the rates at its ends (module docs, gyros).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum GyroInput {
+    /// The first-order hold (a two-mass axis: its load rate is inside the
+    /// shaft's linear block).
+    Linear,
+    /// The parabola through the start, these mid-step rates (rad/s) and the end.
+    Parabola([f64; 2]),
+    /// The command changes `a_s` into the step, where the rate has a kink: one
+    /// parabola on `[0, a_s]` and one on `[a_s, s]`, through the rates (rad/s)
+    /// at `a_s/2`, `a_s` and `(a_s + s)/2`.
+    Split { a_s: f64, rates: [[f64; 2]; 3] },
+}
 
 impl Integrator {
     /// A new integrator at `t = 0` with state `y0` (bristles as given, usually 0).
@@ -184,6 +304,7 @@ impl Integrator {
             base_end: (0.0, base_now),
             current,
             current_t0: 0.0,
+            pending: None,
             stats: Numerics::default(),
             trig: AngleTrig::with_harmonics(&y0, &params),
             base_anchor: base_now,
@@ -212,8 +333,36 @@ impl Integrator {
     /// The drive torques at time `t` (no earlier than the last command change), N m.
     #[inline]
     fn torque_at(&self, t: f64) -> [f64; 2] {
+        if let Some((tc, new)) = self.pending
+            && t > tc
+        {
+            let e0 = tc - self.current_t0;
+            return [0, 1].map(|i| {
+                let mut c = self.current[i];
+                c.advance(e0);
+                c.set_target(new[i]);
+                c.torque_at(t - tc)
+            });
+        }
         let e = t - self.current_t0;
         [self.current[0].torque_at(e), self.current[1].torque_at(e)]
+    }
+
+    /// Takes the pending command change once the clock has reached its instant
+    /// (`force`: at the end of the sample, where `t_k + d = t_{k+1}`).
+    #[inline]
+    fn apply_pending_command(&mut self, force: bool) {
+        if let Some((tc, new)) = self.pending
+            && (force || self.t >= tc - EVENT_TIME_TOL_S)
+        {
+            let e = tc - self.current_t0;
+            for (c, target) in self.current.iter_mut().zip(new) {
+                c.advance(e);
+                c.set_target(target);
+            }
+            self.current_t0 = tc;
+            self.pending = None;
+        }
     }
 
     /// Holds the torque command `target_nm` from the current time on: the
@@ -248,6 +397,21 @@ impl Integrator {
             out[2][i] = target + d * (6.0 * p1 - 12.0 * p2 + 1.0);
         }
         out
+    }
+
+    /// The drive torque of `axis` from the current time on when its target
+    /// becomes `new` (N m) `a` later.
+    fn switching_profile(&self, axis: usize, a: f64, new: f64) -> SwitchingTorque {
+        let c = &self.current[axis];
+        let e = self.t - self.current_t0;
+        SwitchingTorque {
+            rate_per_s: c.rate_per_s(),
+            a_s: a.max(0.0),
+            start_nm: c.torque_at(e),
+            old_nm: c.target_nm(),
+            switch_nm: c.torque_at(e + a.max(0.0)),
+            new_nm: new,
+        }
     }
 
     /// The plant model.
@@ -317,11 +481,63 @@ impl Integrator {
         if first > last {
             return Ok(());
         }
+        self.hold_command(command_v);
+        self.advance_grid_steps(t_start, first, last)
+    }
+
+    /// Advances through the nominal steps `first..=last` of the step grid that
+    /// starts at `t_start` (as [`Integrator::advance_steps`]) with the amplifier
+    /// commands `old` held until `t_change` and `new` from then on, the change
+    /// taken inside the step that contains it (module docs), not by cutting it;
+    /// `new` is held at the end even when `t_change` is the end.
+    pub fn advance_steps_switching(
+        &mut self,
+        [old, new]: [[f64; 2]; 2],
+        t_change: f64,
+        t_start: f64,
+        first: u32,
+        last: u32,
+    ) -> Result<(), SimError> {
+        self.hold_command(old);
+        self.schedule_command(new, t_change);
+        self.advance_grid_steps(t_start, first, last)?;
+        self.finish_command_change();
+        Ok(())
+    }
+
+    /// Holds the amplifier commands `command_v` from the current time on (no
+    /// change pending).
+    pub fn hold_command(&mut self, command_v: [f64; 2]) {
         let drive = self.model.drive_torque_nm(command_v);
+        self.pending = None;
         self.hold_torque(drive);
+    }
+
+    /// Schedules the amplifier commands `command_v` to take effect at
+    /// `t_change` (no earlier than the current time): the steps after it take
+    /// the change inside the step that contains it.
+    pub fn schedule_command(&mut self, command_v: [f64; 2], t_change: f64) {
+        let drive = self.model.drive_torque_nm(command_v);
+        self.pending = Some((t_change, drive));
+        self.apply_pending_command(false);
+    }
+
+    /// Takes a scheduled change whose instant is the current time (the end of
+    /// the interval it was scheduled in).
+    pub fn finish_command_change(&mut self) {
+        self.apply_pending_command(true);
+    }
+
+    /// The nominal steps `first..=last` of the grid from `t_start` with the
+    /// held command and any scheduled change.
+    pub fn advance_grid_steps(
+        &mut self,
+        t_start: f64,
+        first: u32,
+        last: u32,
+    ) -> Result<(), SimError> {
         for k in first..=last {
-            let t_end = t_start + f64::from(k) * self.step_s;
-            self.advance_to(t_end)?;
+            self.advance_step_to(t_start + f64::from(k) * self.step_s)?;
         }
         Ok(())
     }
@@ -331,8 +547,23 @@ impl Integrator {
     /// takes effect inside a nominal step (`t_end` no later than the current
     /// time plus `step_s`).
     pub fn advance_until(&mut self, command_v: [f64; 2], t_end: f64) -> Result<(), SimError> {
-        let drive = self.model.drive_torque_nm(command_v);
-        self.hold_torque(drive);
+        self.hold_command(command_v);
+        self.advance_step_to(t_end)
+    }
+
+    /// Advances to `t_end` (at most one nominal step ahead) with the held
+    /// command and any scheduled change: one step, cut by events, and at the
+    /// change on a two-mass axis (a shaft's linear block takes matrix weights,
+    /// not RK4's, so the drive's shifted variables do not apply there; each
+    /// piece is exact as with any held command).
+    pub fn advance_step_to(&mut self, t_end: f64) -> Result<(), SimError> {
+        if self.has_resonance
+            && let Some((tc, _)) = self.pending
+            && tc < t_end - EVENT_TIME_TOL_S
+        {
+            self.advance_to(tc)?;
+            self.apply_pending_command(true);
+        }
         self.advance_to(t_end)
     }
 
@@ -388,8 +619,59 @@ impl Integrator {
     /// the end state, and the inertial rates at mid-step from the method's dense
     /// output (rigid axes only; `None` with a two-mass axis).
     fn trial_step(&mut self, s: f64) -> Trial {
+        if let Some((tc, new)) = self.pending
+            && tc < self.t + s
+            && !self.has_resonance
+        {
+            let shift = self.drive_shift(s, tc - self.t, new);
+            return self.trial_step_with(s, shift.torque, Some(&shift));
+        }
+        let stages = self.stage_torques(s);
+        self.trial_step_with(s, stages, None)
+    }
+
+    /// The drive's exact response over a step of length `s` in which the
+    /// targets become `new` (N m) `a` after its start (module docs: a command
+    /// change inside a step).
+    fn drive_shift(&self, s: f64, a: f64, new: [f64; 2]) -> DriveShift {
+        let inertia = &self.model.params.inertia;
+        let j = [inertia.azimuth_kg_m2(self.y[Q + 1]), inertia.iyy2_kg_m2];
+        let a = a.clamp(0.0, s);
+        let mut d = DriveShift {
+            a_s: a,
+            torque: [[0.0; 2]; 3],
+            angle: [[0.0; 2]; 6],
+            rate: [[0.0; 2]; 6],
+            inertia: j,
+        };
+        let times = [0.0, 0.5 * s, s, 0.5 * a, a, 0.5 * (a + s)];
+        for i in 0..2 {
+            let p = self.switching_profile(i, a, new[i]);
+            for (k, tau) in times.into_iter().enumerate() {
+                let (i0, i1) = p.moments(tau);
+                if k < 3 {
+                    d.torque[k][i] = p.at(tau);
+                }
+                // A stuck axis does not move whatever the drive (static law).
+                if self.modes[i] != AxisMode::Stuck {
+                    d.rate[k][i] = i0 / j[i];
+                    d.angle[k][i] = i1 / j[i];
+                }
+            }
+        }
+        d
+    }
+
+    /// [`Integrator::trial_step`] with its stage torques, in the variables
+    /// relative to the drive's exact response when `shift` is given.
+    fn trial_step_with(
+        &mut self,
+        s: f64,
+        stages: StageTorques,
+        shift: Option<&DriveShift>,
+    ) -> Trial {
         self.stats.derivative_evaluations += 4;
-        let [drive0, drive_mid, drive_end] = self.stage_torques(s);
+        let [drive0, drive_mid, drive_end] = stages;
         let blocks = if self.has_resonance {
             self.torsion_blocks(s)
         } else {
@@ -398,6 +680,11 @@ impl Integrator {
         let base_mid = self.base_at(self.t + 0.5 * s);
         let base_end = self.base_at(self.t + s);
         self.base_end = (self.t + s, base_end);
+        // The base at the gyro's split points (a command change inside the step).
+        let base_split = shift.map(|d| {
+            let t = self.t;
+            [0.5 * d.a_s, d.a_s, 0.5 * (d.a_s + s)].map(|x| self.base_at(t + x))
+        });
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
@@ -406,12 +693,38 @@ impl Integrator {
         // change of lambda during a breakaway).
         // The stages take sin/cos of the angles by angle addition from y0's.
         let trig = self.trig;
-        let f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
+        let shift = shift.copied();
+        // The true state at stage time k (0: start, 1: mid, 2: end) from the
+        // shifted one, and the shifted derivative from the true one.
+        let lift = |y: &[f64; N], k: usize| -> [f64; N] {
+            let mut out = *y;
+            if let Some(d) = &shift {
+                for i in 0..2 {
+                    out[Q + i] += d.angle[k][i];
+                    out[PHI + i] += d.angle[k][i];
+                    out[V + i] += d.rate[k][i];
+                }
+            }
+            out
+        };
+        let lower = |f: &mut [f64; N], k: usize| {
+            if let Some(d) = &shift {
+                for i in 0..2 {
+                    f[Q + i] -= d.rate[k][i];
+                    f[PHI + i] -= d.rate[k][i];
+                    if modes[i] != AxisMode::Stuck {
+                        f[V + i] -= d.torque[k][i] / d.inertia[i];
+                    }
+                }
+            }
+        };
+        let mut f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
+        lower(&mut f0, 0);
         let mut y_mid = *y0;
         for j in [V, V + 1, VM, VM + 1] {
             y_mid[j] += 0.5 * s * f0[j];
         }
-        let lam = m.lugre_rates(&y_mid);
+        let lam = m.lugre_rates(&lift(&y_mid, 1));
         // Linear coefficient c of each component (non-zero only for the z's),
         // and the shafts' torsional blocks.
         let mut c = [0.0; N];
@@ -419,8 +732,9 @@ impl Integrator {
         c[Z + 1] = -lam[1];
         let blocks = blocks.iter().flatten();
         // N(y) = f(y) - L y
-        let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2]| {
-            let mut f = m.derivative_with(y, modes, drive, base, &trig);
+        let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2], k: usize| {
+            let mut f = m.derivative_with(&lift(y, k), modes, drive, base, &trig);
+            lower(&mut f, k);
             f[Z] -= c[Z] * y[Z];
             f[Z + 1] -= c[Z + 1] * y[Z + 1];
             for b in blocks.clone() {
@@ -432,17 +746,18 @@ impl Integrator {
             // Classical RK4 (ETDRK4 with a zero linear part).
             let k1 = f0;
             let ya = add(y0, 0.5 * s, &k1);
-            let k2 = nl(&ya, &base_mid, drive_mid);
+            let k2 = nl(&ya, &base_mid, drive_mid, 1);
             let yb = add(y0, 0.5 * s, &k2);
-            let k3 = nl(&yb, &base_mid, drive_mid);
+            let k3 = nl(&yb, &base_mid, drive_mid, 1);
             let yc = add(y0, s, &k3);
-            let k4 = nl(&yc, &base_end, drive_end);
+            let k4 = nl(&yc, &base_end, drive_end, 2);
             let mut y1 = *y0;
             for j in 0..N {
                 y1[j] += s / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
             }
-            let mid = Self::dense_mid(m, y0, s, [&k1, &k2, &k3, &k4], &base_mid, &trig);
-            return (y1, mid);
+            let ks = [&k1, &k2, &k3, &k4];
+            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, base_split);
+            return (lift(&y1, 2), gyro);
         }
         // Coefficients per component: e^{x/2}, (s/2) phi1(x/2), e^x and the weights.
         let mut e2 = [1.0; N];
@@ -484,20 +799,20 @@ impl Integrator {
             b.subtract_linear(y0, &mut nu);
         }
         let a = combine(&e2, Op::HalfExp, y0, &q, Op::HalfPhi1, &nu);
-        let na = nl(&a, &base_mid, drive_mid);
+        let na = nl(&a, &base_mid, drive_mid, 1);
         let b = combine(&e2, Op::HalfExp, y0, &q, Op::HalfPhi1, &na);
-        let nb = nl(&b, &base_mid, drive_mid);
+        let nb = nl(&b, &base_mid, drive_mid, 1);
         let mut nbu = [0.0; N];
         for j in 0..N {
             nbu[j] = 2.0 * nb[j] - nu[j];
         }
         let cc = combine(&e2, Op::HalfExp, &a, &q, Op::HalfPhi1, &nbu);
-        let nc = nl(&cc, &base_end, drive_end);
+        let nc = nl(&cc, &base_end, drive_end, 2);
         let mut y1 = [0.0; N];
         for j in 0..N {
             y1[j] = e[j] * y0[j] + w[j][0] * nu[j] + w[j][1] * (na[j] + nb[j]) + w[j][2] * nc[j];
         }
-        let mut mid = None;
+        let mut gyro = GyroInput::Linear;
         for blk in blocks.clone() {
             let mut nab = [0.0; N];
             for j in 0..N {
@@ -510,33 +825,80 @@ impl Integrator {
         }
         if blocks.clone().next().is_none() {
             // The angles and rates have no linear part: their stages are RK4's.
-            mid = Self::dense_mid(m, y0, s, [&nu, &na, &nb, &nc], &base_mid, &trig);
+            let ks = [&nu, &na, &nb, &nc];
+            gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, base_split);
         }
-        (y1, mid)
+        (lift(&y1, 2), gyro)
     }
 
-    /// The inertial rates at mid-step from the stages `k` of a step of length `s`
-    /// from `y0`: the angles and rates by RK4's continuous extension of order 3
-    /// (weights `b(1/2) = (5/24, 1/6, 1/6, -1/24)`: Hairer, Norsett and Wanner,
-    /// *Solving ODEs I*, II.6), local error `O(s^4)`; `None` with a two-mass axis
-    /// (its load rate is in the shaft's linear block).
+    /// What the gyros are fed over a step of length `s` from `y0` with stages
+    /// `k`: the parabola through the mid-step rates, or with a command change
+    /// inside the step (`shift`, the base at its split points `base_split`)
+    /// two parabolas meeting at the change; the first-order hold with a
+    /// two-mass axis.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn dense_mid(
+    fn gyro_input(
         m: &PlantModel,
         y0: &[f64; N],
         s: f64,
         k: [&[f64; N]; 4],
         base_mid: &BaseState,
         trig: &AngleTrig,
-    ) -> Option<[f64; 2]> {
+        shift: Option<DriveShift>,
+        base_split: Option<[BaseState; 3]>,
+    ) -> GyroInput {
         if m.resonance(0).is_some() || m.resonance(1).is_some() {
-            return None;
+            return GyroInput::Linear;
         }
-        let at = |j: usize| {
-            y0[j] + s * (5.0 / 24.0 * k[0][j] + (k[1][j] + k[2][j]) / 6.0 - k[3][j] / 24.0)
+        match (shift, base_split) {
+            (Some(d), Some(bases)) if s > 0.0 => {
+                let thetas = [0.5 * d.a_s / s, d.a_s / s, 0.5 * (d.a_s + s) / s];
+                let mut rates = [[0.0; 2]; 3];
+                for j in 0..3 {
+                    let off = (d.angle[j + 3], d.rate[j + 3]);
+                    rates[j] = Self::dense_at(y0, s, k, thetas[j], &bases[j], trig, off);
+                }
+                GyroInput::Split { a_s: d.a_s, rates }
+            }
+            _ => {
+                let off = shift.map_or(([0.0; 2], [0.0; 2]), |d| (d.angle[1], d.rate[1]));
+                GyroInput::Parabola(Self::dense_at(y0, s, k, 0.5, base_mid, trig, off))
+            }
+        }
+    }
+
+    /// The inertial rates at `theta s` into a step of length `s` from `y0` with
+    /// stages `k` (the base there `base`): the angles and rates by RK4's
+    /// continuous extension of order 3, weights `b_1 = theta - 3 theta^2/2 + 2
+    /// theta^3/3`, `b_2 = b_3 = theta^2 - 2 theta^3/3`, `b_4 = -theta^2/2 + 2
+    /// theta^3/3` (Hairer, Norsett and Wanner, *Solving ODEs I*, II.6; at
+    /// one half `(5/24, 1/6, 1/6, -1/24)`), local error `O(s^4)`; plus
+    /// `shift`, the drive's exact response there (angles, rates) when the
+    /// stages are those of the shifted variables.
+    #[inline]
+    fn dense_at(
+        y0: &[f64; N],
+        s: f64,
+        k: [&[f64; N]; 4],
+        theta: f64,
+        base: &BaseState,
+        trig: &AngleTrig,
+        (angle, rate): ([f64; 2], [f64; 2]),
+    ) -> [f64; 2] {
+        let (b1, b2, b4) = if theta == 0.5 {
+            (5.0 / 24.0, 1.0 / 6.0, -1.0 / 24.0)
+        } else {
+            let (t2, t3) = (theta * theta, theta * theta * theta);
+            (
+                theta - 1.5 * t2 + 2.0 / 3.0 * t3,
+                t2 - 2.0 / 3.0 * t3,
+                -0.5 * t2 + 2.0 / 3.0 * t3,
+            )
         };
-        let w = base_mid.projected_rates_sin_cos(trig.sin_cos(0, at(Q)));
-        Some([at(V) + w[0], at(V + 1) + w[1]])
+        let at = |j: usize| y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j]);
+        let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0]));
+        [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]]
     }
 
     /// The value of an axis's event function at `y` at time `t`: non-negative
@@ -567,7 +929,7 @@ impl Integrator {
         &mut self,
         s: f64,
         y1: &[f64; N],
-        mid: Option<[f64; 2]>,
+        mid: GyroInput,
     ) -> Option<(usize, Event, f64, Trial)> {
         let mut best: Option<(usize, Event, f64, Trial)> = None;
         for axis in 0..2 {
@@ -787,7 +1149,7 @@ impl Integrator {
     fn accept(
         &mut self,
         y1: [f64; N],
-        mid: Option<[f64; 2]>,
+        gyro: GyroInput,
         s: f64,
         t_new: f64,
     ) -> Result<(), SimError> {
@@ -800,30 +1162,24 @@ impl Integrator {
         // The inertial rates at y1 with psi's sine and cosine by angle addition.
         let w = base1.projected_rates_sin_cos(self.trig.sin_cos(0, y1[Q]));
         let omega1 = [y1[V] + w[0], y1[V + 1] + w[1]];
-        // A nominal step (its length differs from step_s only by the clock's
-        // rounding, ~1e-15 s at t ~ 100 s) reuses the precomputed transition,
-        // and so does a partial step of one of the two last partial lengths.
-        let step = if (s - self.step_s).abs() <= 1e-12 {
-            self.gyro_step
-        } else if let Some(g) = self
-            .gyro_partial
-            .iter()
-            .find(|g| (s - g.step_s()).abs() <= 1e-12)
-        {
-            *g
-        } else {
-            let g = GyroStep::new(&self.gyro_params, s);
-            self.gyro_partial[self.gyro_partial_next] = g;
-            self.gyro_partial_next ^= 1;
-            g
-        };
-        match mid {
-            Some(w_mid) => {
+        match gyro {
+            GyroInput::Parabola(w_mid) => {
+                let step = self.gyro_step_for(s);
                 for i in 0..2 {
                     self.gyro[i].advance_quadratic(&step, self.omega[i], w_mid[i], omega1[i]);
                 }
             }
-            None => {
+            GyroInput::Split { a_s, rates } => {
+                let first = self.gyro_step_for(a_s);
+                let second = self.gyro_step_for(s - a_s);
+                for i in 0..2 {
+                    let g = &mut self.gyro[i];
+                    g.advance_quadratic(&first, self.omega[i], rates[0][i], rates[1][i]);
+                    g.advance_quadratic(&second, rates[1][i], rates[2][i], omega1[i]);
+                }
+            }
+            GyroInput::Linear => {
+                let step = self.gyro_step_for(s);
                 for ((g, w0), w1) in self.gyro.iter_mut().zip(self.omega).zip(omega1) {
                     g.advance(&step, w0, w1);
                 }
@@ -832,9 +1188,33 @@ impl Integrator {
         self.y = y1;
         self.trig = AngleTrig::with_harmonics(&y1, &self.model.params);
         self.t = t_new;
+        self.apply_pending_command(false);
         self.omega = omega1;
         self.base_now = base1;
         self.check_divergence()
+    }
+
+    /// The gyro transition over a step of length `s`: a nominal step (its
+    /// length differs from `step_s` only by the clock's rounding, ~1e-15 s at
+    /// t ~ 100 s) reuses the precomputed one, and so does a partial step of one
+    /// of the two last partial lengths (the pieces of a step that a command
+    /// change or a cut splits repeat every sample).
+    #[inline]
+    fn gyro_step_for(&mut self, s: f64) -> GyroStep {
+        if (s - self.step_s).abs() <= 1e-12 {
+            return self.gyro_step;
+        }
+        if let Some(g) = self
+            .gyro_partial
+            .iter()
+            .find(|g| (s - g.step_s()).abs() <= 1e-12)
+        {
+            return *g;
+        }
+        let g = GyroStep::new(&self.gyro_params, s);
+        self.gyro_partial[self.gyro_partial_next] = g;
+        self.gyro_partial_next ^= 1;
+        g
     }
 
     /// Stops a run whose state is non-finite or runs away, saying when and where.

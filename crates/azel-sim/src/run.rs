@@ -36,11 +36,15 @@
 //! reports the phase margin also at the worst-case delay `d + 3 s`). With `s = 0`
 //! nothing is drawn and the run is bit-identical to the unjittered loop.
 //!
-//! The integration is split exactly at `t_k + d`: the plant steps stay on the grid
-//! `k T + j h` (`h = step_s` divides `T`), and when an instant (`t_k + d`, or a
-//! jittered `t_k`) falls inside a step, that step is cut there into two partial
-//! steps, integrated like any step (a located stick/slip event cuts steps the
-//! same way). Nothing in the loop allocates or does I/O: the trace is preallocated.
+//! The plant steps stay on the grid `k T + j h` (`h = step_s` divides `T`). The
+//! command change at `t_k + d` is taken inside the step that contains it, the
+//! drive torque's exact moments over the step set its stage torques
+//! (`Integrator::advance_steps_switching`; a two-mass axis cuts the step there
+//! instead); so the default one step per sample (`h = T`) costs one step per
+//! sample, not two. A jittered instant `t_k` falls anywhere: the step containing
+//! it is cut there into two partial steps, integrated like any step (a located
+//! stick/slip event cuts steps the same way). Nothing in the loop allocates or
+//! does I/O: the trace is preallocated.
 
 use std::time::Instant;
 
@@ -224,7 +228,6 @@ pub fn simulate_observed(
     let mut command = [0.0; 2];
     // The previous command, held until the new one takes effect.
     let mut held = [0.0; 2];
-    let split = DelaySplit::new(sim.computation_delay_s, sim.step_s, steps);
     let closed = spec.closed_loop();
     let position_mode = closed.is_some_and(|c| c.mode == ControlMode::Position);
     let window_s = closed.map_or(0.0, |c| c.specs.precision_window_s);
@@ -281,20 +284,23 @@ pub fn simulate_observed(
                 next
             };
             if let Some((t_apply, u)) = pending.take() {
-                grid.advance_to(&mut it, held, t_apply)?;
+                it.hold_command(held);
+                grid.advance_to(&mut it, t_apply)?;
                 held = u;
             }
             let t_apply = t_read + sim.computation_delay_s;
+            it.hold_command(held);
             if t_apply <= t_next {
-                grid.advance_to(&mut it, held, t_apply)?;
+                it.schedule_command(command, t_apply);
                 held = command;
             } else {
                 pending = Some((t_apply, command));
             }
-            grid.advance_to(&mut it, held, t_next)?;
+            grid.advance_to(&mut it, t_next)?;
+            it.finish_command_change();
             t_read_next = t_next;
         } else {
-            split.advance(&mut it, held, command, t)?;
+            it.advance_steps_switching([held, command], t + sim.computation_delay_s, t, 1, steps)?;
             held = command;
         }
     }
@@ -357,66 +363,6 @@ pub fn simulate_observed(
     })
 }
 
-/// Where the computation delay splits one sample period into plant steps.
-#[derive(Debug, Clone, Copy)]
-struct DelaySplit {
-    /// Whole steps before `t_k + d`.
-    whole: u32,
-    /// The instant `t_k + d` lies this far into step `whole + 1`, s (0: on the grid).
-    rest_s: f64,
-    /// Steps per sample.
-    steps: u32,
-    /// The delay `d`, s.
-    delay_s: f64,
-}
-
-impl DelaySplit {
-    /// Relative tolerance below which `d` is taken to lie on the step grid (a
-    /// delay written as a decimal, e.g. `d = 3 h` with `h = 1/3000`).
-    const ON_GRID: f64 = 1e-9;
-
-    fn new(delay_s: f64, step_s: f64, steps: u32) -> Self {
-        let x = delay_s / step_s;
-        let nearest = x.round();
-        if (x - nearest).abs() <= Self::ON_GRID * x.max(1.0) {
-            let whole = (nearest as u32).min(steps);
-            return DelaySplit {
-                whole,
-                rest_s: 0.0,
-                steps,
-                delay_s,
-            };
-        }
-        let whole = (x.floor() as u32).min(steps.saturating_sub(1));
-        DelaySplit {
-            whole,
-            rest_s: delay_s - f64::from(whole) * step_s,
-            steps,
-            delay_s,
-        }
-    }
-
-    /// Integrates the sample period starting at `t_k`: `old` until `t_k + d`,
-    /// `new` from then on.
-    fn advance(
-        &self,
-        it: &mut Integrator,
-        old: [f64; 2],
-        new: [f64; 2],
-        t_k: f64,
-    ) -> Result<(), SimError> {
-        it.advance_steps(old, t_k, 1, self.whole)?;
-        let mut first_new = self.whole + 1;
-        if self.rest_s > 0.0 {
-            it.advance_until(old, t_k + self.delay_s)?;
-            // The rest of the cut step with the new command, then whole steps.
-            it.advance_steps(new, t_k, first_new, first_new)?;
-            first_new += 1;
-        }
-        it.advance_steps(new, t_k, first_new, self.steps)
-    }
-}
-
 /// The plant's step grid `k T + j h` (`j = 1..=steps`), along which the jittered
 /// loop integrates between its instants.
 #[derive(Debug, Clone, Copy)]
@@ -431,14 +377,10 @@ impl StepGrid {
     /// time tolerance).
     const TOL_S: f64 = 1e-12;
 
-    /// Integrates from the integrator's time to `t_end` with `command` held:
-    /// whole grid steps, the one containing `t_end` cut there.
-    fn advance_to(
-        &self,
-        it: &mut Integrator,
-        command: [f64; 2],
-        t_end: f64,
-    ) -> Result<(), SimError> {
+    /// Integrates from the integrator's time to `t_end` with its held command
+    /// and any scheduled change: whole grid steps, the one containing `t_end`
+    /// cut there.
+    fn advance_to(&self, it: &mut Integrator, t_end: f64) -> Result<(), SimError> {
         loop {
             let t = it.time_s();
             // Within the tolerance the clock stays where the grid put it.
@@ -459,9 +401,9 @@ impl StepGrid {
             }
             let j = j as u32;
             if t_k + f64::from(j) * self.step_s <= t_end + Self::TOL_S {
-                it.advance_steps(command, t_k, j, j)?;
+                it.advance_grid_steps(t_k, j, j)?;
             } else {
-                it.advance_until(command, t_end)?;
+                it.advance_step_to(t_end)?;
             }
         }
     }

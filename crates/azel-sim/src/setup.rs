@@ -185,7 +185,9 @@ pub struct SimulationSettings {
     #[serde(default = "default_computation_delay_s")]
     pub computation_delay_s: f64,
     /// Plant integration step, s. Must divide the sample period `1/control_rate_hz`
-    /// into a whole number of steps.
+    /// into a whole number of steps. A scenario file that leaves it out gets
+    /// [`SimulationSettings::default_step_s`] (one step per sample for rigid
+    /// axes).
     pub step_s: f64,
     /// Rate at which the trace is recorded, Hz (a divisor of the control rate;
     /// the trace holds every `control_rate_hz / trace_rate_hz`-th sample).
@@ -210,7 +212,7 @@ impl Default for SimulationSettings {
     fn default() -> Self {
         SimulationSettings {
             control_rate_hz: 1000.0,
-            step_s: 5e-4,
+            step_s: 1e-3,
             trace_rate_hz: 1000.0,
             max_rate_rad_s: 1000.0,
             computation_delay_s: DEFAULT_COMPUTATION_DELAY_S,
@@ -243,6 +245,46 @@ impl SimulationSettings {
     /// The sample period, s.
     pub fn sample_period_s(&self) -> f64 {
         1.0 / self.control_rate_hz
+    }
+
+    /// The plant step a scenario gets when it names none: the sample period
+    /// `T` divided into `n` steps, `n` the least that satisfies each of
+    /// - `n >= 1`: one step per sample. The command change at `t_k + d` lies
+    ///   inside the step and is taken by the drive torque's exact moments
+    ///   (`Integrator::advance_steps_switching`); at the paper's 1 ms every
+    ///   paper scenario's spec values are within 0.1 % of their step-converged
+    ///   values (`azel-scenario/tests/step_convergence.rs`);
+    /// - `n >= 2` with a two-mass axis: its gyro reads the load rate through a
+    ///   first-order hold, which needs the mode's oscillation resolved (at the
+    ///   built-in 123 Hz mode, `w h = 0.39` at 0.5 ms);
+    /// - `sqrt(k / J_min) T / n <= END_STOP_MAX_W_STEP` for each end stop
+    ///   (the bound the validation enforces, `J_min` the axis's least inertia).
+    ///
+    /// `T` itself (`n = 1`) when the control rate is not a positive number (the
+    /// validation then reports the rate).
+    pub fn default_step_s(&self, plant: &PlatformParams) -> f64 {
+        use azel_plant::disturbance::END_STOP_MAX_W_STEP;
+        let period = self.sample_period_s();
+        if !(period.is_finite() && period > 0.0) {
+            return period;
+        }
+        let axes = plant.axes();
+        let mut n = if axes.iter().any(|a| a.resonance.is_some()) {
+            2.0
+        } else {
+            1.0_f64
+        };
+        let i = &plant.inertia;
+        let j_min = [i.izz1_kg_m2 + i.ixx2_kg_m2.min(i.izz2_kg_m2), i.iyy2_kg_m2];
+        for (a, j) in axes.iter().zip(j_min) {
+            if let Some(e) = &a.disturbance.end_stops {
+                let w = (e.stiffness_nm_per_rad / j).sqrt();
+                if w.is_finite() {
+                    n = n.max((w * period / END_STOP_MAX_W_STEP).ceil());
+                }
+            }
+        }
+        period / n
     }
 
     /// Plant steps per controller sample (validated to be a whole number).

@@ -735,12 +735,21 @@ fn impossible_timing_exits_2_naming_the_field_and_range() {
         .stderr_has("[0, 0.001] s");
     d.write(
         "rate.toml",
-        "name = \"rate\"\nduration_s = 1.0\n[simulation]\ncontrol_rate_hz = 300\ntrace_rate_hz = 300\n",
+        "name = \"rate\"\nduration_s = 1.0\n[simulation]\ncontrol_rate_hz = 300\ntrace_rate_hz = 300\nstep_s = 5e-4\n",
     );
     d.azel(&["run", "rate.toml"])
         .code(2)
+        .stderr_has("rate.toml:7:")
         .stderr_has("simulation.step_s")
         .stderr_has("whole number");
+    // Without a step the default is one per sample, whatever the rate.
+    d.write(
+        "any.toml",
+        "name = \"any\"\nduration_s = 1.0\n[simulation]\ncontrol_rate_hz = 300\ntrace_rate_hz = 300\n",
+    );
+    d.azel(&["run", "any.toml"])
+        .code(0)
+        .stdout_has("300 Hz control, step 0.0033333333333333335 s");
     d.write(
         "old.toml",
         "name = \"old\"\nduration_s = 1.0\n[control]\ndesign = \"paper\"\n[control.targets]\nsample_time_s = 1e-3\n",

@@ -150,11 +150,24 @@ fn spec_value(summary: &serde_json::Value, spec: &str, axis: &str) -> f64 {
         .unwrap_or_else(|| panic!("no {spec} {axis} in {summary}"))
 }
 
-/// Asserts that the README holds `claim` verbatim.
+/// Claims the README does not hold, all reported together at the end of the
+/// test (one run of every command shows every stale number).
+static MISSING: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+
+/// Records a miss unless the README holds `claim` verbatim.
 fn states(readme: &str, claim: &str) {
+    if !readme.contains(claim) {
+        MISSING.lock().expect("lock").push(claim.to_string());
+    }
+}
+
+/// Fails on every claim [`states`] found missing.
+fn assert_every_claim_stated() {
+    let missing = std::mem::take(&mut *MISSING.lock().expect("lock"));
     assert!(
-        readme.contains(claim),
-        "the README must state what the code computes:\n    {claim}\n(update the README)"
+        missing.is_empty(),
+        "the README must state what the code computes (update the README):\n    {}",
+        missing.join("\n    ")
     );
 }
 
@@ -357,6 +370,7 @@ fn every_readme_command_runs_and_every_number_is_what_it_computes() {
     for claim in campaign_claims(&campaign) {
         states(&text, &claim);
     }
+    assert_every_claim_stated();
 }
 
 /// The README's per-grade table rows: gyro, scenario, peak and RMS per axis
