@@ -712,6 +712,180 @@ pub fn rate_loops_filtered(
     close(a, b, load, timing, &law)
 }
 
+/// The friction-compensation loop (a PI on the filtered gyro, no inner loop)
+/// around a [`RatePlant`] as `azel_control` runs it: `e = r - N_g(g)`,
+/// `u = N_c(K_p e + K_i x)`, `x += T e` (the feed-forward of the friction
+/// model is not a loop). Output: the load's rate. Closed-loop states `[plant,
+/// gyro, u[k-1]?, x, command filter, gyro filter]`. With a rigid plant and no
+/// filter it is [`gyro_pi`].
+///
+/// # Errors
+/// As [`StateSpace::c2d_zoh_delayed`] and [`chain_coeffs`].
+pub fn gyro_pi_filtered(
+    plant: &RatePlant,
+    gyro: &GyroParams,
+    [kp, ki]: [f64; 2],
+    filters: [&FilterChainConfig<f64>; 2],
+    timing: Timing,
+) -> Result<SampledClosedLoop, DesignError> {
+    let t = timing.sample_time_s;
+    let cmd = chain_coeffs(filters[0], t)?;
+    let gyr = chain_coeffs(filters[1], t)?;
+    let (a, b, g_row) = plant.with_gyro(gyro);
+    let n = a.nrows();
+    let np = plant.order();
+    let m = 1 + 2 * cmd.len() + 2 * gyr.len();
+    let size = n + m;
+    let mut g_sig = RowDVector::zeros(size);
+    g_sig.columns_mut(0, n).copy_from(&g_row);
+    let mut x = RowDVector::zeros(size);
+    x[n] = ki;
+    let (first_cmd, first_gyr) = (n + 1, n + 1 + 2 * cmd.len());
+    let mut updates_g = Vec::new();
+    let mut updates_c = Vec::new();
+    let gf = filter_rows(&gyr, Sig(g_sig, 0.0), first_gyr, size, &mut updates_g);
+    let e = Sig(RowDVector::zeros(size), 1.0).plus(&gf.scaled(-1.0));
+    let u_raw = e.scaled(kp).plus(&Sig(x, 0.0));
+    let u = filter_rows(&cmd, u_raw, first_cmd, size, &mut updates_c);
+    let mut rows = vec![e.scaled(t)];
+    rows.extend(updates_c);
+    rows.extend(updates_g);
+    debug_assert_eq!(rows.len(), m);
+    let law = Law::from_signals(u, &rows, size);
+    let mut load = RowDVector::zeros(n);
+    load.columns_mut(0, np).copy_from(&plant.load);
+    close(a, b, load, timing, &law)
+}
+
+/// The gyro-rate PI of an axis's inertial mode as the controller runs it, for
+/// the sampled Fig. 6 map ([`crate::map::SampledPiLoop`]) and the region checks:
+/// the cascade's outer PI on the filtered gyro around the closed inner loop
+/// ([`rate_loops_filtered`]), or the friction-compensation PI around the plant
+/// ([`gyro_pi_filtered`]); the rate plant rigid or two-mass ([`RatePlant`]), the
+/// command and gyro filters, the controller's [`Timing`] (current loop included).
+///
+/// What the PI drives, `P(z)`: `N_g C_i N_c P_gyro / (1 + C_i N_c P_tach)` for
+/// the cascade, `N_g N_c P_gyro` for the friction compensation (`C_i` the inner
+/// forward-Euler PI, `N` the filter chains, `P_*` the delayed ZOH paths).
+/// Stability: the eigenvalues of the closed loop's state matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledOuterLoop {
+    plant: RatePlant,
+    gyro: GyroParams,
+    inner: Option<[f64; 2]>,
+    filters: [FilterChainConfig<f64>; 2],
+    timing: Timing,
+    p_tach: SampledPlant,
+    p_gyro: SampledPlant,
+    cmd: Vec<BiquadCoeffs<f64>>,
+    gyr: Vec<BiquadCoeffs<f64>>,
+    scale: crate::paper::GyroLoop,
+}
+
+impl SampledOuterLoop {
+    /// The loop around `plant` with the gyro (4) on the load: the cascade with
+    /// inner PI gains `inner = Some([K_p, K_i])`, the friction compensation with
+    /// `None`; `filters = [command, gyro]`; `scale` the (14) model whose bound is
+    /// the `K_i` scale of [`crate::map::SampledPiLoop::ki_scale`].
+    ///
+    /// # Errors
+    /// As [`StateSpace::c2d_zoh_delayed`] and [`chain_coeffs`].
+    pub fn new(
+        plant: &RatePlant,
+        gyro: &GyroParams,
+        inner: Option<[f64; 2]>,
+        filters: [&FilterChainConfig<f64>; 2],
+        timing: Timing,
+        scale: &crate::paper::GyroLoop,
+    ) -> Result<Self, DesignError> {
+        let t = timing.sample_time_s;
+        let (ga, gb, grow) = plant.with_gyro(gyro);
+        let p_gyro = SampledPlant::from_state_space(
+            &StateSpace {
+                a: ga,
+                b: gb,
+                c: grow,
+                d: 0.0,
+            },
+            timing,
+        )?;
+        Ok(SampledOuterLoop {
+            plant: plant.clone(),
+            gyro: *gyro,
+            inner,
+            filters: [*filters[0], *filters[1]],
+            timing,
+            p_tach: SampledPlant::from_state_space(&plant.path(&plant.tach), timing)?,
+            p_gyro,
+            cmd: chain_coeffs(filters[0], t)?,
+            gyr: chain_coeffs(filters[1], t)?,
+            scale: *scale,
+        })
+    }
+
+    /// The closed loop with the gyro-rate PI `(kp, ki)`.
+    ///
+    /// # Errors
+    /// As [`rate_loops_filtered`] / [`gyro_pi_filtered`].
+    pub fn closed_loop(&self, kp: f64, ki: f64) -> Result<SampledClosedLoop, DesignError> {
+        let f = [&self.filters[0], &self.filters[1]];
+        match self.inner {
+            Some(inner) => rate_loops_filtered(
+                &self.plant,
+                &self.gyro,
+                inner,
+                Some([kp, ki]),
+                f,
+                self.timing,
+            ),
+            None => gyro_pi_filtered(&self.plant, &self.gyro, [kp, ki], f, self.timing),
+        }
+    }
+
+    /// The open loop `(K_p + K_i T/(z - 1)) P(z)` at `z = e^{j w T}`.
+    pub fn loop_freq_response(&self, kp: f64, ki: f64, omega_rad_s: f64) -> Complex<f64> {
+        pi_freq_response(kp, ki, self.timing.sample_time_s, omega_rad_s)
+            * self.driven_freq_response(omega_rad_s)
+    }
+
+    /// What the PI drives (type docs) at `z = e^{j w T}`.
+    fn driven_freq_response(&self, w: f64) -> Complex<f64> {
+        let t = self.timing.sample_time_s;
+        let n_c = chain_freq_response(&self.cmd, t, w);
+        let n_g = chain_freq_response(&self.gyr, t, w);
+        match self.inner {
+            Some([ikp, iki]) => {
+                let ci = pi_freq_response(ikp, iki, t, w) * n_c;
+                n_g * ci * self.p_gyro.freq_response(w) / (ci * self.p_tach.freq_response(w) + 1.0)
+            }
+            None => n_g * n_c * self.p_gyro.freq_response(w),
+        }
+    }
+}
+
+impl crate::map::SampledPiLoop for SampledOuterLoop {
+    fn sample_time_s(&self) -> f64 {
+        self.timing.sample_time_s
+    }
+
+    fn plant_freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        self.driven_freq_response(omega_rad_s)
+    }
+
+    fn is_stable(&self, kp: f64, ki: f64) -> bool {
+        kp.is_finite()
+            && ki.is_finite()
+            && self
+                .closed_loop(kp, ki)
+                .is_ok_and(|l| l.pole_radius() < 1.0)
+    }
+
+    /// The bound (14) of the model given at construction, else 1.
+    fn ki_scale(&self, kp: f64) -> f64 {
+        self.scale.ki_max(kp).unwrap_or(1.0)
+    }
+}
+
 /// A plant path sampled with the controller's timing: the delayed hold of a
 /// continuous transfer function, for open-loop frequency responses.
 #[derive(Debug, Clone, PartialEq)]
@@ -777,6 +951,35 @@ mod tests {
         // Unit DC gain of a type-1 loop.
         let y = l.step_response(4000);
         assert!((y[3999] - 1.0).abs() < 1e-9, "{}", y[3999]);
+    }
+
+    /// Without a mode or filters the friction-compensation loop as run is
+    /// [`gyro_pi`] (states in another order): equal traces, determinants and
+    /// step responses; a unity-gain notch (0 dB deep) changes nothing either.
+    #[test]
+    fn gyro_pi_filtered_on_the_rigid_plant_is_gyro_pi() {
+        let gyro = GyroParams::default();
+        let timing = Timing::new(1e-3, 1e-4).unwrap();
+        let (k, a, kp, ki) = (1.7, 0.05, 9.0, 120.0);
+        let want = gyro_pi(k, a, &gyro, kp, ki, timing).unwrap();
+        let none = FilterChainConfig::default();
+        let got = gyro_pi_filtered(
+            &RatePlant::rigid(a, k),
+            &gyro,
+            [kp, ki],
+            [&none, &none],
+            timing,
+        )
+        .unwrap();
+        assert!((want.a.trace() - got.a.trace()).abs() < 1e-12);
+        assert!((want.a.determinant() - got.a.determinant()).abs() < 1e-12);
+        let (y0, y1) = (want.step_response(2000), got.step_response(2000));
+        let worst = y0
+            .iter()
+            .zip(&y1)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-10, "{worst:e}");
     }
 
     /// The same closed form for the position loop around the rigid [`RatePlant`]

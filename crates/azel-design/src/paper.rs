@@ -487,6 +487,25 @@ impl SampledGyroLoop {
     }
 }
 
+impl crate::map::SampledPiLoop for SampledGyroLoop {
+    fn sample_time_s(&self) -> f64 {
+        self.sample_time_s
+    }
+
+    fn plant_freq_response(&self, omega_rad_s: f64) -> Complex<f64> {
+        SampledGyroLoop::plant_freq_response(self, omega_rad_s)
+    }
+
+    fn is_stable(&self, kp: f64, ki: f64) -> bool {
+        SampledGyroLoop::is_stable(self, kp, ki)
+    }
+
+    /// The continuous bound (14), else 1: the scale [`SampledGyroLoop::ki_max`] starts from.
+    fn ki_scale(&self, kp: f64) -> f64 {
+        self.continuous.ki_max(kp).unwrap_or(1.0)
+    }
+}
+
 /// Overshoot of the slip phase, `M = exp(-pi zeta / sqrt(1 - zeta^2))`, 0 for `zeta >= 1`.
 ///
 /// # Errors

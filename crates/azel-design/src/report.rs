@@ -231,6 +231,11 @@ pub struct AxisReport {
     pub loops: Vec<LoopAnalysis>,
     /// Hunting per direction (`None` entries are left out: `F_s <= F_c`).
     pub hunting: Vec<HuntingPrediction>,
+    /// The gyro-rate PI loop as the controller runs it, when the axis has a
+    /// structural mode or filters (the rigid (14) model otherwise stands for it):
+    /// what the sampled Fig. 6 map draws (not serialized).
+    #[serde(skip)]
+    pub gyro_loop_as_run: Option<loops::SampledOuterLoop>,
 }
 
 /// The report of both axes.
@@ -690,6 +695,9 @@ fn margin_text(
 /// from the mode's damping and a +-20 % frequency uncertainty) with the
 /// cascade's margins with and without it.
 ///
+/// Returns the loops and the outer loop as run ([`loops::SampledOuterLoop`],
+/// the model of the axis's sampled Fig. 6 map).
+///
 /// # Errors
 /// A [`DesignError`] as for a rigid axis (a loop that cannot be analysed); a
 /// filter that cannot be designed at the sample time.
@@ -700,7 +708,7 @@ pub fn cascade_loops_with(
     gyro: &GyroParams,
     timing: Timing,
     dynamics: &AxisDynamics<'_>,
-) -> Result<Vec<LoopAnalysis>, DesignError> {
+) -> Result<(Vec<LoopAnalysis>, loops::SampledOuterLoop), DesignError> {
     let ts = timing.sample_time_s;
     let (wg, dg) = (gyro.natural_frequency_rad_s(), gyro.damping);
     let gyro_tf = Tf::from_desc(&[wg * wg], &[1.0, 2.0 * dg * wg, wg * wg])?;
@@ -984,7 +992,64 @@ pub fn cascade_loops_with(
         Some(region_s),
         notes,
     )?;
-    Ok(vec![inner, outer, cascade])
+    let as_run = loops::SampledOuterLoop::new(&plant, gyro, Some([ikp, iki]), filters, timing, &g)?;
+    Ok((vec![inner, outer, cascade], as_run))
+}
+
+/// The rate plant of `axis` for its rate and gyro loops: rigid `K/(s + a)`
+/// (`pp`, eq. 6) or, with a structural mode, [`RatePlant::two_mass`] with the
+/// load inertia `load_inertia_kg_m2`.
+fn rate_plant_of(
+    axis: &AxisParams,
+    pp: &paper::PositionPlant,
+    load_inertia_kg_m2: f64,
+) -> RatePlant {
+    match &axis.resonance {
+        None => RatePlant::rigid(pp.a, pp.k),
+        Some(res) => RatePlant::two_mass(
+            axis.drive.axis_torque_per_volt(),
+            [res.motor_inertia_kg_m2, load_inertia_kg_m2],
+            axis.friction.viscous_min(),
+            [res.stiffness_nm_per_rad, res.damping_nm_s_per_rad],
+            res.tachometer == azel_plant::SensorSide::Motor,
+        ),
+    }
+}
+
+/// The friction-compensation PI of an axis with a structural mode or filters:
+/// continuous on the (14) model `g` (rigid, no filters), sampled as run
+/// (`as_run`: the two-mass plant and the filters), the sampled region by the
+/// closed-loop poles of `as_run`.
+fn friction_comp_as_run(
+    g: &GyroLoop,
+    as_run: &loops::SampledOuterLoop,
+    kp: f64,
+    ki: f64,
+    timing: Timing,
+) -> Result<LoopAnalysis, DesignError> {
+    use crate::map::SampledPiLoop;
+    let lc = g.loop_tf(kp, ki)?;
+    let region = RegionCheck::new("eq. (14)", kp, ki, g.ki_max(kp));
+    let region_s = RegionCheck::new(
+        "numeric (sampled closed-loop poles, as run)",
+        kp,
+        ki,
+        ki_limit(
+            |k| as_run.is_stable(kp, k),
+            g.ki_max(kp).unwrap_or(ki.max(1.0)),
+        ),
+    );
+    analysis(
+        "friction_comp",
+        "friction-compensation PI on the gyro rate: (K_p + K_i/s) K/(s + a) x gyro (4), (14) on the raw plant; sampled around the axis's rate plant (two-mass when it has a mode) with its filters",
+        &lc,
+        |w| as_run.loop_freq_response(kp, ki, w),
+        timing.sample_time_s,
+        as_run.closed_loop(kp, ki)?.pole_radius(),
+        Some(region),
+        Some(region_s),
+        vec!["sampled model around the axis's rate plant with its mode and filters; the continuous model is the rigid (14) loop without filters".to_string()],
+    )
 }
 
 /// The report of one axis.
@@ -1074,28 +1139,43 @@ pub fn axis_report_with(
     };
     let mut loops: Vec<LoopAnalysis> =
         position_loops(&pp, position, timing, position_dynamics.as_ref())?.into();
+    let rigid = axis.resonance.is_none() && dynamics.command.is_empty() && dynamics.gyro.is_empty();
+    let mut gyro_loop_as_run = None;
     match inertial {
-        InertialGains::Cascade(c)
-            if axis.resonance.is_none()
-                && dynamics.command.is_empty()
-                && dynamics.gyro.is_empty() =>
-        {
+        InertialGains::Cascade(c) if rigid => {
             loops.extend(cascade_loops(&vp, c, gyro, timing)?);
         }
         InertialGains::Cascade(c) => {
-            loops.extend(cascade_loops_with(axis, &vp, c, gyro, timing, &dynamics)?);
+            let (l, as_run) = cascade_loops_with(axis, &vp, c, gyro, timing, &dynamics)?;
+            loops.extend(l);
+            gyro_loop_as_run = Some(as_run);
         }
         InertialGains::FrictionCompensation(f) => {
             let g = GyroLoop::new(pp.k, pp.a, gyro.natural_frequency_rad_s(), gyro.damping)?;
-            loops.push(eq14_loop(
-                "friction_comp",
-                "friction-compensation PI on the gyro rate: (K_p + K_i/s) K/(s + a) x gyro (4), (14) on the raw plant",
-                &g,
-                f.kp_v_s_per_rad,
-                f.ki_v_per_rad,
-                timing,
-                vec![],
-            )?);
+            let (kp, ki) = (f.kp_v_s_per_rad, f.ki_v_per_rad);
+            if rigid {
+                loops.push(eq14_loop(
+                    "friction_comp",
+                    "friction-compensation PI on the gyro rate: (K_p + K_i/s) K/(s + a) x gyro (4), (14) on the raw plant",
+                    &g,
+                    kp,
+                    ki,
+                    timing,
+                    vec![],
+                )?);
+            } else {
+                let plant = rate_plant_of(axis, &pp, dynamics.load_inertia_kg_m2);
+                let as_run = loops::SampledOuterLoop::new(
+                    &plant,
+                    gyro,
+                    None,
+                    [dynamics.command, dynamics.gyro],
+                    timing,
+                    &g,
+                )?;
+                loops.push(friction_comp_as_run(&g, &as_run, kp, ki, timing)?);
+                gyro_loop_as_run = Some(as_run);
+            }
         }
     }
     let f = &axis.friction;
@@ -1150,6 +1230,7 @@ pub fn axis_report_with(
         velocity_plant: vp,
         loops,
         hunting,
+        gyro_loop_as_run,
     })
 }
 

@@ -29,6 +29,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use azel_design::design::GainProvenance;
+use azel_design::loops::SampledOuterLoop;
 use azel_design::map::{GainRange, MapSpec, phase_margin_map, sampled_phase_margin_map};
 use azel_design::paper::{GyroLoop, SampledGyroLoop};
 use azel_design::report::{
@@ -581,7 +582,21 @@ pub fn fig6_maps(
         let timing = azel_design::tf::Timing::new(rep.sample_time_s, rep.computation_delay_s)
             .and_then(|t| t.with_current_loop(a.current_loop_bandwidth_hz))
             .map_err(|e| map_err(e.to_string()))?;
-        write_map(&g, l, a.axis, &path, &path_s, opts, timing)?;
+        // The sampled map on the loop as run where the axis has a mode or filters;
+        // its design point checked against that loop (the cascade as built's
+        // region for the cascade, the friction compensation's own otherwise).
+        let as_run = a.gyro_loop_as_run.as_ref().map(|m| {
+            let region = if l.name == "outer_eq14_model" {
+                a.loops
+                    .iter()
+                    .find(|c| c.name == "cascade_as_built")
+                    .and_then(|c| c.region_sampled)
+            } else {
+                l.region_sampled
+            };
+            (m, region)
+        });
+        write_map(&g, l, a.axis, &path, &path_s, opts, timing, as_run)?;
         Ok(Some([
             Fig6Map {
                 axis: a.axis.to_string(),
@@ -645,9 +660,12 @@ fn gain_labels(name: &str) -> (&'static str, &'static str) {
     }
 }
 
-/// Fig. 6 of the (14) loop `g` at `path`, and the same loop sampled with `timing`
-/// (ZOH with the computation delay, forward-Euler PI) at `path_sampled` with its
-/// numeric boundary beside (14).
+/// Fig. 6 of the (14) loop `g` at `path`, and at `path_sampled` the same loop
+/// sampled with `timing` (ZOH with the computation delay, forward-Euler PI) or,
+/// given `as_run` (an axis with a mode or filters), the gyro-rate loop as the
+/// controller runs it with its design point's check, with the numeric boundary
+/// beside (14).
+#[allow(clippy::too_many_arguments)] // the loop, its files, options, timing and model, named
 fn write_map(
     g: &GyroLoop,
     l: &LoopAnalysis,
@@ -656,6 +674,7 @@ fn write_map(
     path_sampled: &Path,
     opts: &MapOptions,
     timing: azel_design::tf::Timing,
+    as_run: Option<(&SampledOuterLoop, Option<RegionCheck>)>,
 ) -> Result<(), ReportError> {
     let ts = timing.sample_time_s;
     let map_err = |reason: String| ReportError::Map {
@@ -741,9 +760,24 @@ fn write_map(
     )
     .render(path)?;
     // The sampled loop: numeric boundary (closed-loop poles) beside (14).
-    let sg = SampledGyroLoop::new(g, timing).map_err(|e| map_err(e.to_string()))?;
-    let smap =
-        sampled_phase_margin_map(&sg, &spec).map_err(|e| map_err(format!("sampled map: {e}")))?;
+    let (smap, sampled_what, sampled_region) = match as_run {
+        None => {
+            let sg = SampledGyroLoop::new(g, timing).map_err(|e| map_err(e.to_string()))?;
+            let m = sampled_phase_margin_map(&sg, &spec)
+                .map_err(|e| map_err(format!("sampled map: {e}")))?;
+            (m, what.to_string(), l.region_sampled)
+        }
+        Some((m, region)) => {
+            let m = sampled_phase_margin_map(m, &spec)
+                .map_err(|e| map_err(format!("sampled map: {e}")))?;
+            let what = if l.name == "outer_eq14_model" {
+                "outer loop as run (mode, filters)"
+            } else {
+                "friction-compensation loop as run (mode, filters)"
+            };
+            (m, what.to_string(), region)
+        }
+    };
     // The sampled map's boundary is `sg.ki_max` at each of its `K_p` (computed once).
     let sb: Vec<(f64, f64)> = smap
         .boundary
@@ -757,12 +791,12 @@ fn write_map(
     sb.color = Some(plotters::style::RGBColor(255, 140, 0));
     heat(
         format!(
-            "Fig. 6 sampled at {}: the {axis} {what}",
+            "Fig. 6 sampled at {}: the {axis} {sampled_what}",
             eng(1.0 / ts, "Hz")
         ),
         smap,
         vec![b14, sb],
-        mark(l.region_sampled).into_iter().collect(),
+        mark(sampled_region).into_iter().collect(),
     )
     .render(path_sampled)?;
     Ok(())
