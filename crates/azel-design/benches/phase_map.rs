@@ -27,7 +27,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("phase_map_200x200", |b| {
         b.iter(|| phase_margin_map(black_box(&g), black_box(&spec)).expect("map"))
     });
-    // The sampled map decides stability by eigenvalues per pair: much slower, so fewer samples.
+    // The sampled map decides stability by eigenvalues where the D-decomposition says
+    // it can change (about 1,100 tests for the 40,000 pairs); its margins need the
+    // sampled plant evaluated exactly at every refinement step: slower, so fewer samples.
     let s = SampledGyroLoop::new(
         &g,
         azel_design::tf::Timing::new(1e-3, 1e-4).expect("0 <= d <= T"),

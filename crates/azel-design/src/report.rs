@@ -12,7 +12,7 @@
 //! | `inner_rate_pi` | `(K_p + K_i/s) K/(tau s + 1)`, (12)-(13) | `C_i(z) P_tach(z)` |
 //! | `outer_eq14_model` | PI around `w_b/(s + w_b)` x gyro (4), the (14) model | [`SampledGyroLoop`] |
 //! | `cascade_as_built` | outer PI x closed inner loop x gyro (broken at the rate reference) | `C_o C_i P_gyro / (1 + C_i P_tach)` |
-//! | `friction_comp` | PI around `K/(s+a)` x gyro, (14) on the raw plant | [`SampledGyroLoop`] |
+//! | `friction_comp` | PI around `K/(s+a)` x gyro, (14) on the raw plant | [`SampledGyroLoop`]; with a mode or filters the loop as run, [`loops::SampledOuterLoop`] |
 //!
 //! Sampling: the controller's [`Timing`] (sample time and computation delay) and
 //! the axis's current loop (`plant.AXIS.actuator.current_loop_bandwidth_hz`, the lag
@@ -20,6 +20,10 @@
 //! every `P_*(z)` is the exact ZOH of its plant path with the command applied
 //! `d` after the sample, forward-Euler PIs; the closed-loop poles come from the
 //! state spaces of [`crate::loops`], the same models as [`crate::design`]'s checks.
+//! An axis with a structural mode or filters is analysed around its two-mass
+//! plant with its filters wherever the controller runs them (the position loops,
+//! the inner PI, the cascade as built, the friction compensation), and keeps that
+//! gyro-rate loop as run for its sampled Fig. 6 map ([`AxisReport::gyro_loop_as_run`]).
 //! Plant numbers: `K = R K_tau/J_max`, `a = F_v,min/J_max` (6) (worst case for
 //! the margins), `tau = J_max/F_v,min`.
 //!

@@ -549,7 +549,9 @@ pub struct Fig6Map {
 /// The Fig. 6 phase-margin map of each axis, on the loop that (14) models
 /// (`outer_eq14_model` for the cascade, `friction_comp` for the single loop), as
 /// `dir/fig6-map-AXIS.EXT`, and the same map for the loop sampled at the
-/// controller rate with its numeric boundary as `dir/fig6-map-sampled-AXIS.EXT`;
+/// controller rate with its numeric boundary as `dir/fig6-map-sampled-AXIS.EXT`
+/// (for an axis with a structural mode or filters, the gyro-rate loop as the
+/// controller runs it, [`AxisReport::gyro_loop_as_run`]);
 /// returns each map written. `azel design --plot` and the scenario pages both
 /// draw it here.
 ///

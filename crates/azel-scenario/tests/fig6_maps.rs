@@ -199,3 +199,43 @@ fn the_mode_makes_the_paper_pair_unstable_and_the_notch_restores_it() {
         assert!(az.gyro_loop_as_run.is_none());
     }
 }
+
+/// The friction-compensation law on an elevation with the same mode: the map and
+/// the region check are on the loop as run (`loops::gyro_pi_filtered`), the map
+/// still equal to the per-pixel one, its design pixel as stable as the report's
+/// closed-loop poles of that loop say.
+#[test]
+fn friction_compensation_with_a_mode_is_mapped_as_run() {
+    let mode = builtin("elevation-mode").unwrap().load().unwrap();
+    let mut s = builtin("comparison-friction-comp-lugre")
+        .unwrap()
+        .load()
+        .unwrap();
+    s.plant.elevation.resonance = mode.plant.elevation.resonance;
+    let rep = azel_scenario::resolve(&s).unwrap().analysis.unwrap();
+    let el = rep.axes.iter().find(|a| a.axis == "elevation").unwrap();
+    let m = el.gyro_loop_as_run.as_ref().expect("the loop as run");
+    let fc = el.loops.iter().find(|l| l.name == "friction_comp").unwrap();
+    let (g, _) = eq14_model(el, &s.sensors.gyro);
+    let spec = auto_spec(&g, 40);
+    assert_same(
+        &sampled_phase_margin_map(m, &spec).unwrap(),
+        &per_pixel(m, &spec),
+        "friction compensation with a mode",
+    );
+    let r = fc.region_sampled.unwrap();
+    let (stable, pm) = design_pixel(m, r.kp, r.ki);
+    assert_eq!(stable, fc.sampled_pole_radius < 1.0);
+    assert_eq!(stable, fc.sampled.stable);
+    if stable {
+        assert_close(
+            "friction-comp phase margin",
+            pm,
+            fc.sampled.phase_margin_deg.unwrap(),
+            1e-6,
+            0.0,
+        );
+    }
+    // The rigid azimuth keeps the (14) model.
+    assert!(rep.axes[0].gyro_loop_as_run.is_none());
+}

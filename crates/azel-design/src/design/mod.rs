@@ -242,7 +242,10 @@ impl SampledMargins {
     }
 }
 
-/// Intermediate results of one axis, for reports and tests.
+/// Intermediate results of one axis, for reports and tests: the loops on the
+/// design's own models (a two-mass axis designed as one rigid body, no filters:
+/// [`paper_design`] is given neither). The checks of the gains as run, with the
+/// mode and the filters, and the warnings, are [`crate::report::platform_report`]'s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct AxisChecks {
     /// Position plant (6) `K/(s(s+a))`.
