@@ -13,7 +13,7 @@
 //! | [`margins`] | gain, phase and delay margins, `M_s`, closed-loop bandwidth of any loop given as `w -> L(jw)` |
 //! | [`paper`] | eqs. (6)-(14) of the paper with the unit corrections of `NOTES.md` |
 //! | [`hunting`] | a refined hunting estimate: (11) with the overshoot in the period and the slip time |
-//! | [`map`] | the phase-margin map of Fig. 6 and the boundary (14) |
+//! | [`map`] | the phase-margin map of Fig. 6 and the boundary (14); the sampled map by D-decomposition |
 //! | [`report`] | every loop of both axes for gains as configured: margins continuous and sampled, poles, bandwidth, `M_s`, stability regions, hunting (11) |
 //!
 //! Units follow the paper as corrected in `NOTES.md`: command in volts, axis
@@ -24,8 +24,9 @@
 //! margins of textbook loops match closed forms to 1e-9 relative
 //! (`margins::tests`); the boundary (14) agrees with the characteristic
 //! polynomial's roots at +-1 % (`paper::tests`); a 200 x 200 continuous map takes
-//! 18-24 ms in release on a shared 2-core machine, the sampled (1 kHz) map about
-//! 0.23 s (`benches/phase_map.rs`); the sampled loop's stable `K_i` lies below
+//! 16-21 ms in release on a shared 2-core machine, the sampled (1 kHz) map about
+//! 36 ms (0.15 s with an eigenvalue test per pair; `benches/phase_map.rs`), equal
+//! on every pixel to that per-pair test (`map::tests`); the sampled loop's stable `K_i` lies below
 //! (14) and converges to it as the sample rate grows
 //! (`paper::tests::sampled_boundary_below_and_converging_to_eq14`).
 //!

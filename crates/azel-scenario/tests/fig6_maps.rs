@@ -197,7 +197,35 @@ fn the_mode_makes_the_paper_pair_unstable_and_the_notch_restores_it() {
         // The azimuth (rigid, no filter) keeps the (14) model.
         let az = rep.axes.iter().find(|a| a.axis == "azimuth").unwrap();
         assert!(az.gyro_loop_as_run.is_none());
+        // Every stable pixel's margin is `margins` of the same loop evaluated
+        // directly, on the report's denser grid.
+        let (g, _) = eq14_model(el, &gyro_of(name));
+        let map = sampled_phase_margin_map(m, &auto_spec(&g, 12)).unwrap();
+        let grid = FreqGrid::up_to_nyquist(1e-3, rep.sample_time_s, 4000).unwrap();
+        let mut checked = 0;
+        for (i, &ki) in map.ki.iter().enumerate() {
+            for (j, &kp) in map.kp.iter().enumerate() {
+                let v = map.at(j, i);
+                if v.is_nan() {
+                    continue;
+                }
+                let direct =
+                    azel_design::margins::margins(|w| m.loop_freq_response(kp, ki, w), &grid);
+                let d = direct.phase_margin_deg();
+                if v.is_infinite() || d.is_infinite() {
+                    assert_eq!(v, d, "{name} ({kp}, {ki})");
+                } else {
+                    assert_close("map vs margins", v, d, 1e-6, 0.0);
+                }
+                checked += 1;
+            }
+        }
+        assert_eq!(checked > 0, want_stable, "{name}: {checked} stable pixels");
     }
+}
+
+fn gyro_of(name: &str) -> azel_plant::sensors::GyroParams {
+    builtin(name).unwrap().load().unwrap().sensors.gyro
 }
 
 /// The friction-compensation law on an elevation with the same mode: the map and
