@@ -729,6 +729,88 @@ mod tests {
         }
     }
 
+    /// The same on loops as run near the edge of stability: a two-mass axis
+    /// (the `elevation-mode` numbers: 123 Hz mode, damping ratio 0.02) with a
+    /// notch too shallow or too narrow for it, whose stable region is a few
+    /// pixels or none; the cuts of a lightly damped mode lie close together.
+    #[test]
+    fn fast_map_equals_the_per_pixel_map_on_marginal_two_mass_loops() {
+        use azel_control::{FilterChainConfig, FilterKind};
+        let gyro = azel_plant::sensors::GyroParams::default();
+        let timing = crate::tf::Timing::new(1e-3, 1e-4).unwrap();
+        let none = FilterChainConfig::default();
+        let scale =
+            GyroLoop::new(200.0, 200.0, gyro.natural_frequency_rad_s(), gyro.damping).unwrap();
+        let spec = MapSpec::new(
+            GainRange {
+                min: 0.1,
+                max: 5.0,
+                count: 40,
+            },
+            GainRange {
+                min: 2.5,
+                max: 300.0,
+                count: 60,
+            },
+        )
+        .unwrap();
+        let mut stable_pixels = Vec::new();
+        for (stiffness, depth_db, width_hz, inner) in [
+            (2e6, 10.0, 20.0, [21.94, 1303.0]),
+            (1e6, 10.0, 20.0, [10.0, 600.0]),
+            (1e6, 37.6, 12.0, [10.0, 600.0]),
+            (2e6, 0.0, 0.0, [21.94, 1303.0]),
+        ] {
+            let plant = crate::loops::RatePlant::two_mass(
+                163.6,
+                [4.0, 20.0],
+                30.0,
+                [stiffness, 103.0],
+                false,
+            );
+            let mut chain = FilterChainConfig::default();
+            if depth_db > 0.0 {
+                chain.stages[0] = Some(FilterKind::Notch {
+                    centre_hz: 123.3,
+                    depth_db,
+                    width_hz,
+                });
+            }
+            let m = crate::loops::SampledOuterLoop::new(
+                &plant,
+                &gyro,
+                Some(inner),
+                [&chain, &none],
+                timing,
+                &scale,
+            )
+            .unwrap();
+            let fast = sampled_phase_margin_map(&m, &spec).unwrap();
+            let freq = FreqGrid::log(1e-3, 0.9999 * core::f64::consts::PI / 1e-3, 400).unwrap();
+            let slow = pi_phase_margin_map(
+                |w| m.plant_freq_response(w),
+                |w| crate::loops::pi_freq_response(0.0, 1.0, 1e-3, w),
+                |kp, ki| m.is_stable(kp, ki),
+                &MapSpec { freq, ..spec },
+            )
+            .unwrap();
+            assert_eq!(
+                fast.stable, slow.stable,
+                "k = {stiffness}, notch {depth_db} dB {width_hz} Hz"
+            );
+            for (a, b) in fast.phase_margin_deg.iter().zip(&slow.phase_margin_deg) {
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+            }
+            stable_pixels.push(fast.stable.iter().filter(|&&x| x).count());
+        }
+        // Marginal indeed: a few stable pixels of 2,400, and none without a notch.
+        assert!(
+            stable_pixels[..3].iter().all(|&n| n > 0 && n < 200),
+            "{stable_pixels:?}"
+        );
+        assert_eq!(stable_pixels[3], 0);
+    }
+
     #[test]
     fn bad_ranges_are_named() {
         let g = realistic();
