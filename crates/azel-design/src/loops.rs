@@ -823,6 +823,21 @@ impl SampledOuterLoop {
         })
     }
 
+    /// What the loop has beyond the rigid model, in a few words for a title:
+    /// `two-mass` or `rigid`, and the number of filter stages (command and gyro).
+    pub fn dynamics_text(&self) -> String {
+        let axis = if self.plant.order() > 1 {
+            "two-mass"
+        } else {
+            "rigid"
+        };
+        match self.cmd.len() + self.gyr.len() {
+            0 => axis.to_string(),
+            1 => format!("{axis}, 1 filter"),
+            n => format!("{axis}, {n} filters"),
+        }
+    }
+
     /// The closed loop with the gyro-rate PI `(kp, ki)`.
     ///
     /// # Errors

@@ -770,14 +770,15 @@ fn write_map(
             (m, what.to_string(), l.region_sampled)
         }
         Some((m, region)) => {
+            let what = if l.name == "outer_eq14_model" {
+                "outer loop as run"
+            } else {
+                "friction-compensation loop as run"
+            };
+            let dynamics = m.dynamics_text();
             let m = sampled_phase_margin_map(m, &spec)
                 .map_err(|e| map_err(format!("sampled map: {e}")))?;
-            let what = if l.name == "outer_eq14_model" {
-                "outer loop as run (mode, filters)"
-            } else {
-                "friction-compensation loop as run (mode, filters)"
-            };
-            (m, what.to_string(), region)
+            (m, format!("{what} ({dynamics})"), region)
         }
     };
     // The sampled map's boundary is `sg.ki_max` at each of its `K_p` (computed once).
