@@ -38,7 +38,7 @@
 //!
 //! a root at `z = 1` means `K_i = 0`, at `z = -1` `K_i = 2 (K_p + 1/P(-1)) / T`.
 //! At each `K_p` these `K_i` (the *cuts*, found by the sign changes of the first
-//! equation on a 2,000-point grid from 1e-4 rad/s to Nyquist, refined by
+//! equation on a 2,000-point grid from 1e-4 rad/s (or 1e-6 of Nyquist) to Nyquist, refined by
 //! Illinois steps with `P` evaluated exactly) split the column into intervals of
 //! constant stability. Each run of pixels between two cuts is decided by the
 //! eigenvalues at its first and last pixel; should they disagree (a pair of cuts
@@ -343,7 +343,11 @@ impl<'a, L: SampledPiLoop + ?Sized> Cuts<'a, L> {
         let nyquist = core::f64::consts::PI / t;
         // Up to (1 - 1e-6) Nyquist: at z = -1 the equation holds for every K_p
         // (sin pi = 0, P(-1) real); that root is the line `nyquist_ki`.
-        let grid = FreqGrid::log(1e-4, (1.0 - 1e-6) * nyquist, CUT_GRID_POINTS)?;
+        let grid = FreqGrid::log(
+            (1e-4f64).min(1e-6 * nyquist),
+            (1.0 - 1e-6) * nyquist,
+            CUT_GRID_POINTS,
+        )?;
         let omegas = grid.omegas();
         let mut out = Cuts {
             sampled,
