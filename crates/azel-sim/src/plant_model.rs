@@ -286,7 +286,7 @@ impl PlantModel {
             &self.params.azimuth.actuator,
             &self.params.elevation.actuator,
         ];
-        [0, 1].map(|i| {
+        per_axis(|i| {
             let q = if self.resonance(i).is_some() {
                 y[QM + i]
             } else {
@@ -317,7 +317,7 @@ impl PlantModel {
     #[inline]
     fn load_torques_nm(&self, y: &[f64; N], drive: [f64; 2], base: &BaseState) -> [f64; 2] {
         let d = self.disturbance_torques_nm(y, base);
-        [0, 1].map(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]) + d[i])
+        per_axis(|i| self.shaft_coupling_nm(y, i).unwrap_or(drive[i]) + d[i])
     }
 
     /// Net torque on the friction-bearing side of each axis at state `y`, N m:
@@ -330,7 +330,7 @@ impl PlantModel {
         let load = self.load_torques_nm(y, drive, base);
         let net =
             RigidBody::at(&self.params.inertia, y[Q + 1], [y[V], y[V + 1]]).net_torque_nm(load);
-        [0, 1].map(|i| match self.shaft_coupling_nm(y, i) {
+        per_axis(|i| match self.shaft_coupling_nm(y, i) {
             Some(shaft) => drive[i] - shaft,
             None => net[i],
         })
@@ -343,7 +343,7 @@ impl PlantModel {
             return [0.0; 2];
         }
         let axes = self.params.axes();
-        [0, 1].map(|i| {
+        per_axis(|i| {
             lugre::terms(&axes[i].friction, y[self.friction_rate_index(i)], y[Z + i]).rate_per_s
         })
     }
@@ -358,7 +358,7 @@ impl PlantModel {
     ) -> [f64; 2] {
         let net = self.net_torque_nm(y, drive_nm, base);
         let axes = self.params.axes();
-        [0, 1].map(|i| {
+        per_axis(|i| {
             let f = &axes[i].friction;
             let v = y[self.friction_rate_index(i)];
             match (self.params.friction_model, modes[i]) {
@@ -405,7 +405,7 @@ impl PlantModel {
         // Ripple and cogging from the reference harmonics (`AngleTrig` docs), at
         // the motor-side angle (the axis angle of a rigid axis); with
         // `AngleTrig::at` (no harmonics) as `shaft_torque_nm`.
-        let drive = [0, 1].map(|i| {
+        let drive = per_axis(|i| {
             let a = &axes[i].actuator;
             let q = if axes[i].resonance.is_some() {
                 y[QM + i]
@@ -475,6 +475,13 @@ impl PlantModel {
         let w = base.projected_rates_rad_s(y[Q]);
         [y[V] + w[0], y[V + 1] + w[1]]
     }
+}
+
+/// `[f(0), f(1)]`: the per-axis arrays of the right-hand side without
+/// `array::map`'s iterator (it does not always inline away in this hot path).
+#[inline(always)]
+fn per_axis<T>(f: impl Fn(usize) -> T) -> [T; 2] {
+    [f(0), f(1)]
 }
 
 #[cfg(test)]
