@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::legend::{self, Entry, Swatch};
+use super::svg::Svg;
 use super::{FONT, Format, PlotError, draw_err, ensure_font, format_of, palette, tick_label};
 
 /// A grouped horizontal bar chart.
@@ -38,12 +39,12 @@ impl BarChart {
         ensure_font();
         let size = (self.width, 130 + 34 * self.categories.len().max(1) as u32);
         match format_of(path)? {
-            Format::Svg => self.draw(&SVGBackend::new(path, size).into_drawing_area(), path),
+            Format::Svg => self.draw(&Svg::new(path, size).into_drawing_area(), path),
             Format::Png => self.draw(&BitMapBackend::new(path, size).into_drawing_area(), path),
         }
     }
 
-    fn draw<DB: DrawingBackend>(
+    pub(super) fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
         path: &Path,

@@ -8,6 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::legend::{self, Entry, Swatch};
+use super::svg::Svg;
 use super::{
     FONT, Format, PlotError, Series, draw_err, ensure_font, format_of, palette, tick_label,
 };
@@ -101,7 +102,7 @@ impl HeatMap {
             });
         }
         match format_of(path)? {
-            Format::Svg => self.draw(&SVGBackend::new(path, self.size).into_drawing_area(), path),
+            Format::Svg => self.draw(&Svg::new(path, self.size).into_drawing_area(), path),
             Format::Png => self.draw(
                 &BitMapBackend::new(path, self.size).into_drawing_area(),
                 path,
@@ -109,7 +110,7 @@ impl HeatMap {
         }
     }
 
-    fn draw<DB: DrawingBackend>(
+    pub(super) fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
         path: &Path,

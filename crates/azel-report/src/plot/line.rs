@@ -8,6 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::legend::{self, Entry, Swatch};
+use super::svg::Svg;
 use super::{FONT, Format, PlotError, draw_err, ensure_font, format_of, palette, tick_label};
 
 /// Colour of reference lines (spec limits, 0 dB, -180 deg).
@@ -115,7 +116,7 @@ impl LineChart {
         let path = Path::new("(in memory).svg");
         let mut out = String::new();
         {
-            let root = SVGBackend::with_string(&mut out, self.size).into_drawing_area();
+            let root = Svg::with_string(&mut out, self.size).into_drawing_area();
             draw_all(&root, &[self], path)?;
         }
         Ok(out)
@@ -278,7 +279,7 @@ pub fn render_panels(
     let total = (size.0, size.1.saturating_mul(n));
     match format_of(path)? {
         Format::Svg => {
-            let root = SVGBackend::new(path, total).into_drawing_area();
+            let root = Svg::new(path, total).into_drawing_area();
             draw_all(&root, charts, path)
         }
         Format::Png => {
@@ -288,7 +289,7 @@ pub fn render_panels(
     }
 }
 
-fn draw_all<DB: DrawingBackend>(
+pub(super) fn draw_all<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     charts: &[&LineChart],
     path: &Path,

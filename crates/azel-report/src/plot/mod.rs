@@ -35,6 +35,7 @@ mod bar;
 mod heatmap;
 pub mod legend;
 mod line;
+mod svg;
 
 pub use bar::BarChart;
 pub use heatmap::{HeatMap, Mark};
