@@ -9,14 +9,15 @@
 //!
 //! # Cost
 //!
-//! The digits come from Ryu (Adams 2018, the `ryu` crate) wherever they are
-//! `Display`'s, which is everywhere but at exact ties (those are std's); rows are
-//! gathered into blocks of about 64 KiB and written whole. Writing the trace of
-//! `azel run fig10-inertial-lugre` (16,001 rows of 22 columns) takes 118 M
-//! instructions against 325 M with `write!` per number (callgrind). The tests
-//! check every number against `Display`/`LowerExp` byte for byte: edge values
-//! (zeros, subnormals, every power of ten and two and their neighbours, whole
-//! numbers, `k / 1000`), ties, a million random bit patterns and a million
+//! The digits come from Żmij (the `zmij` crate, Schubfach-based, the float
+//! formatter `serde_json` uses) wherever they are `Display`'s, which is
+//! everywhere but at exact ties (those are std's); rows are gathered into blocks
+//! of about 64 KiB and written whole. Writing the trace of `azel run
+//! fig10-inertial-lugre` (16,001 rows of 22 columns) takes 81 M instructions
+//! against 325 M with `write!` per number (118 M with Ryu's digits; callgrind).
+//! The tests check every number against `Display`/`LowerExp` byte for byte: edge
+//! values (zeros, subnormals, every power of ten and two and their neighbours,
+//! whole numbers, `k / 1000`), ties, a million random bit patterns and a million
 //! signal-sized values, property tests, and (ignored, slow) a hundred million
 //! more bit patterns.
 
@@ -24,7 +25,7 @@ use std::io::{self, Write};
 
 /// Rows are written in blocks of at least this many bytes (one `write_all` each).
 const BLOCK_BYTES: usize = 1 << 16;
-/// The longest number Ryu writes (`-2.2250738585072014e-308`).
+/// The longest number written (`-2.2250738585072014e-308`).
 const MAX_NUMBER_BYTES: usize = 24;
 
 /// A table of samples: `columns` names and row-major `data`.
@@ -128,43 +129,44 @@ pub fn push_number(line: &mut String, v: f64) {
     line.push_str(Numbers::new().format(v));
 }
 
-/// Writes numbers as the module doc says, with Ryu's digits where they are
+/// Writes numbers as the module doc says, with zmij's digits where they are
 /// `Display`'s and std's formatting where they might not be.
 ///
-/// Ryu and `Display` both write the shortest decimal that reads back to `v` and,
-/// of those, the one nearest `v`, with the ends of the rounding interval
+/// Zmij and `Display` both write the shortest decimal that reads back to `v`
+/// and, of those, the one nearest `v`, with the ends of the rounding interval
 /// included for even significands. They differ only when two shortest decimals
-/// are equally near, `v` lying exactly half way between them (Ryu rounds half to
-/// even, `Display` does not: `2^-25` is `2.9802322387695312e-8` from Ryu and
-/// `2.9802322387695313e-8` from std). Such a `v` has a finite decimal expansion
-/// one digit longer than the shortest, so of at most 18 significant digits; every
-/// `v` with so short an expansion, apart from the whole numbers below 2^53 (whose
-/// shortest decimal is themselves), is written by std ([`may_tie`]). In a trace
-/// that is almost none: most values carry all 53 bits, whose expansions run to
-/// dozens of digits.
+/// are equally near, `v` lying exactly half way between them (zmij, like Ryu,
+/// rounds half to even, `Display` does not: `2^-25` is `2.9802322387695312e-8`
+/// from zmij and `2.9802322387695313e-8` from std). Such a `v` has a finite
+/// decimal expansion one digit longer than the shortest, so of at most 18
+/// significant digits; every `v` with so short an expansion, apart from the
+/// whole numbers below 2^53 (whose shortest decimal is themselves), is written
+/// by std ([`may_tie`]). In a trace that is almost none: most values carry all
+/// 53 bits, whose expansions run to dozens of digits.
 ///
-/// Ryu's layout is `Display`'s for finite magnitudes in [1e-5, 1e16) (it
+/// Zmij's layout is `Display`'s for finite magnitudes in [1e-5, 1e16) (it
 /// switches on the decimal exponent of the shortest digits, which crosses 1e-5
 /// and 1e16 exactly where the value does: both are the shortest decimals of
-/// their doubles) and `LowerExp`'s outside (`1.5e-7`, `2e20`), but it writes
-/// whole numbers with a trailing `.0` (`120.0`, `-0.0`), which `Display` does
-/// not; that is removed. No other output of Ryu ends in `.0`: shortest digits
-/// never end in a zero after the point. Non-finite values are `NaN`, `inf`,
-/// `-inf`, as in std.
+/// their doubles) and `LowerExp`'s outside (`1.5e-7`), with two differences
+/// mended here: whole numbers end in `.0` (`120.0`, `-0.0`; `Display` writes
+/// `120`, `-0`), and positive exponents carry a `+` (`2e+20`; `LowerExp`
+/// writes `2e20`). No other output of zmij ends in `.0`: shortest digits never
+/// end in a zero after the point. Non-finite values are `NaN`, `inf`, `-inf`,
+/// as in std.
 struct Numbers {
-    ryu: ryu::Buffer,
+    zmij: zmij::Buffer,
     std: String,
 }
 
 impl Numbers {
     fn new() -> Self {
         Numbers {
-            ryu: ryu::Buffer::new(),
+            zmij: zmij::Buffer::new(),
             std: String::with_capacity(MAX_NUMBER_BYTES),
         }
     }
 
-    /// `v` as the module doc says.
+    /// `v` as the module doc says (in `self`'s buffers or a constant string).
     #[inline]
     fn format(&mut self, v: f64) -> &str {
         if may_tie(v) {
@@ -179,7 +181,17 @@ impl Numbers {
             };
             return &self.std;
         }
-        let s = self.ryu.format(v);
+        let s = self.zmij.format(v);
+        // A positive exponent, 1e16 and up, is `e+16` from zmij, `e16` from std.
+        if v.abs() >= 1e16
+            && let Some((mantissa, exponent)) = s.split_once("e+")
+        {
+            self.std.clear();
+            self.std.push_str(mantissa);
+            self.std.push('e');
+            self.std.push_str(exponent);
+            return &self.std;
+        }
         s.strip_suffix(".0").unwrap_or(s)
     }
 }
@@ -381,13 +393,13 @@ mod same_as_std {
     }
 
     #[test]
-    fn ties_are_std_s_and_ryu_alone_would_round_them_otherwise() {
+    fn ties_are_std_s_and_zmij_alone_would_round_them_otherwise() {
         // 2^-25 = 2.98023223876953125e-8 exactly: half way between two
         // 17-digit decimals.
         let tie = 2f64.powi(-25);
         assert!(may_tie(tie));
         assert_eq!(ours(tie), "2.9802322387695313e-8");
-        assert_eq!(ryu::Buffer::new().format(tie), "2.9802322387695312e-8");
+        assert_eq!(zmij::Buffer::new().format(tie), "2.9802322387695312e-8");
         // Short expansions, where every tie lives: m 2^-j (m odd) and m 2^e
         // above 2^53 with factors of 5 in m.
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(25);
