@@ -1,7 +1,8 @@
 //! What `azel design` shows: the gains with their formulas and inputs, every
 //! loop's analysis (continuous and sampled, from `azel_design::report`) as text
 //! ([`render_text`]), the Bode plot of each loop ([`write_bode_plots`]) and the
-//! Fig. 6 phase-margin maps ([`fig6_maps`], also drawn on the scenario pages).
+//! Fig. 6 phase-margin maps ([`fig6_maps`], also drawn on the scenario pages;
+//! computed by [`fig6_heat_maps`] and drawn by [`write_fig6_maps`]).
 //!
 //! # The text
 //!
@@ -545,12 +546,31 @@ pub struct Fig6Map {
     pub sampled: bool,
 }
 
+/// A Fig. 6 map computed and laid out, not yet drawn ([`fig6_heat_maps`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig6HeatMap {
+    /// The axis it belongs to.
+    pub axis: String,
+    /// Whether it is the map of the sampled loop (numeric boundary) rather than (14).
+    pub sampled: bool,
+    /// The map as drawn.
+    pub map: HeatMap,
+}
+
+impl Fig6HeatMap {
+    /// Its file name: `fig6-map-AXIS.EXT` or `fig6-map-sampled-AXIS.EXT`.
+    pub fn file_name(&self, ext: &str) -> String {
+        let sampled = if self.sampled { "sampled-" } else { "" };
+        format!("fig6-map-{sampled}{}.{ext}", self.axis)
+    }
+}
+
 /// The Fig. 6 phase-margin map of each axis, on the loop that (14) models
 /// (`outer_eq14_model` for the cascade, `friction_comp` for the single loop), as
 /// `dir/fig6-map-AXIS.EXT`, and the same map for the loop sampled at the
 /// controller rate with its numeric boundary as `dir/fig6-map-sampled-AXIS.EXT`;
 /// returns each map written. `azel design --plot` and the scenario pages both
-/// draw it here.
+/// draw it here: [`fig6_heat_maps`], then [`write_fig6_maps`].
 ///
 /// # Errors
 /// [`ReportError::Map`] for a loop with no stable gain or a range outside the
@@ -562,7 +582,23 @@ pub fn fig6_maps(
     ext: &str,
     opts: &MapOptions,
 ) -> Result<Vec<Fig6Map>, ReportError> {
-    let one = |a: &AxisReport| -> Result<Option<[Fig6Map; 2]>, ReportError> {
+    write_fig6_maps(&fig6_heat_maps(rep, gyro, opts)?, dir, ext)
+}
+
+/// The maps [`fig6_maps`] draws, computed (the costly part: the sampled map
+/// tests the stability of every gain pair) but not drawn, in axis order, each
+/// axis's (14) map before its sampled one. They depend on the analysis alone,
+/// so `azel run` computes them while the simulation runs.
+///
+/// # Errors
+/// [`ReportError::Map`] for a loop with no stable gain or a range outside the
+/// stable region (the first axis's in order).
+pub fn fig6_heat_maps(
+    rep: &PlatformReport,
+    gyro: &GyroParams,
+    opts: &MapOptions,
+) -> Result<Vec<Fig6HeatMap>, ReportError> {
+    let one = |a: &AxisReport| -> Result<Option<[Fig6HeatMap; 2]>, ReportError> {
         let Some(l) = a
             .loops
             .iter()
@@ -576,22 +612,21 @@ pub fn fig6_maps(
             reason,
         };
         let g = eq14_loop_of(a, l, gyro).map_err(|e| map_err(e.to_string()))?;
-        let path = dir.join(format!("fig6-map-{}.{ext}", a.axis));
-        let path_s = dir.join(format!("fig6-map-sampled-{}.{ext}", a.axis));
         let timing = azel_design::tf::Timing::new(rep.sample_time_s, rep.computation_delay_s)
             .and_then(|t| t.with_current_loop(a.current_loop_bandwidth_hz))
             .map_err(|e| map_err(e.to_string()))?;
-        write_map(&g, l, a.axis, &path, &path_s, opts, timing)?;
+        let [continuous, sampled] = map_pair(&g, l, a.axis, opts, timing)?;
+        let axis = a.axis.to_string();
         Ok(Some([
-            Fig6Map {
-                axis: a.axis.to_string(),
-                path: path.display().to_string(),
+            Fig6HeatMap {
+                axis: axis.clone(),
                 sampled: false,
+                map: continuous,
             },
-            Fig6Map {
-                axis: a.axis.to_string(),
-                path: path_s.display().to_string(),
+            Fig6HeatMap {
+                axis,
                 sampled: true,
+                map: sampled,
             },
         ]))
     };
@@ -605,9 +640,32 @@ pub fn fig6_maps(
             .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
             .collect()
     });
-    let mut written = Vec::new();
-    for maps in per_axis {
-        written.extend(maps?.into_iter().flatten());
+    let mut maps = Vec::new();
+    for pair in per_axis {
+        maps.extend(pair?.into_iter().flatten());
+    }
+    Ok(maps)
+}
+
+/// Draws `maps` as `dir/NAME.EXT` ([`Fig6HeatMap::file_name`]; `ext` `svg` or
+/// `png`), in order; returns each map written.
+///
+/// # Errors
+/// [`ReportError::Plot`] if a map cannot be drawn or written.
+pub fn write_fig6_maps(
+    maps: &[Fig6HeatMap],
+    dir: &Path,
+    ext: &str,
+) -> Result<Vec<Fig6Map>, ReportError> {
+    let mut written = Vec::with_capacity(maps.len());
+    for m in maps {
+        let path = dir.join(m.file_name(ext));
+        m.map.render(&path)?;
+        written.push(Fig6Map {
+            axis: m.axis.clone(),
+            path: path.display().to_string(),
+            sampled: m.sampled,
+        });
     }
     Ok(written)
 }
@@ -645,18 +703,16 @@ fn gain_labels(name: &str) -> (&'static str, &'static str) {
     }
 }
 
-/// Fig. 6 of the (14) loop `g` at `path`, and the same loop sampled with `timing`
-/// (ZOH with the computation delay, forward-Euler PI) at `path_sampled` with its
-/// numeric boundary beside (14).
-fn write_map(
+/// Fig. 6 of the (14) loop `g`, and the same loop sampled with `timing` (ZOH
+/// with the computation delay, forward-Euler PI) with its numeric boundary
+/// beside (14).
+fn map_pair(
     g: &GyroLoop,
     l: &LoopAnalysis,
     axis: &str,
-    path: &Path,
-    path_sampled: &Path,
     opts: &MapOptions,
     timing: azel_design::tf::Timing,
-) -> Result<(), ReportError> {
+) -> Result<[HeatMap; 2], ReportError> {
     let ts = timing.sample_time_s;
     let map_err = |reason: String| ReportError::Map {
         axis: axis.to_string(),
@@ -733,13 +789,12 @@ fn write_map(
         size: (900, 720),
     };
     let what = loop_title(l.name);
-    heat(
+    let continuous = heat(
         format!("Fig. 6: phase margin of the {axis} {what}"),
         map,
         vec![b14.clone()],
         mark(l.region).into_iter().collect(),
-    )
-    .render(path)?;
+    );
     // The sampled loop: numeric boundary (closed-loop poles) beside (14).
     let sg = SampledGyroLoop::new(g, timing).map_err(|e| map_err(e.to_string()))?;
     let smap =
@@ -755,7 +810,7 @@ fn write_map(
         sb,
     );
     sb.color = Some(plotters::style::RGBColor(255, 140, 0));
-    heat(
+    let sampled = heat(
         format!(
             "Fig. 6 sampled at {}: the {axis} {what}",
             eng(1.0 / ts, "Hz")
@@ -763,9 +818,8 @@ fn write_map(
         smap,
         vec![b14, sb],
         mark(l.region_sampled).into_iter().collect(),
-    )
-    .render(path_sampled)?;
-    Ok(())
+    );
+    Ok([continuous, sampled])
 }
 
 #[cfg(test)]

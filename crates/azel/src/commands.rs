@@ -193,21 +193,37 @@ pub(crate) fn run(arg: &str, args: &RunArgs) -> Result<Status, Failure> {
         .map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))?;
     crate::limits::check_run(&s.name, &cost, &args.limits)?;
     crate::out_dir::check_out_dir(&dir, args.force, crate::out_dir::Kind::Run)?;
-    let output = if cost.samples >= PROGRESS_MIN_SAMPLES {
-        let mut progress = crate::progress::Progress::new(&s.name, prepared.spec.duration_s);
-        let out = prepared.run_observed(&mut |done, total| progress.update(done, total));
-        progress.finish();
-        out.map_err(|e| crate::paper_cmd::sim_failure(&s, e))?
-    } else {
-        crate::paper_cmd::simulate(&prepared)?
-    };
+    // The page's Fig. 6 maps depend on the analysis alone: computed on their
+    // own threads while the simulation runs (drawn only once it succeeded).
+    let (output, maps) = std::thread::scope(|sc| {
+        let maps =
+            sc.spawn(|| azel_report::html::scenario::page_maps(&s, prepared.analysis.as_ref()));
+        let output = if cost.samples >= PROGRESS_MIN_SAMPLES {
+            let mut progress = crate::progress::Progress::new(&s.name, prepared.spec.duration_s);
+            let out = prepared.run_observed(&mut |done, total| progress.update(done, total));
+            progress.finish();
+            out.map_err(|e| crate::paper_cmd::sim_failure(&s, e))
+        } else {
+            crate::paper_cmd::simulate(&prepared)
+        };
+        let maps = maps.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (output, maps)
+    });
+    let output = output?;
     let summary_path = dir.join("summary.json");
     let trace_path = dir.join("trace.csv");
     // The trace file and the figures only read the run: written side by side.
     let (data, figures) = std::thread::scope(|sc| {
         let data = sc.spawn(|| crate::paper_cmd::write_data(&dir, &output));
-        let figures =
-            crate::paper_cmd::write_figures_and_report(&dir, &s, &output, &prepared, &[], None);
+        let figures = crate::paper_cmd::write_figures_and_report(
+            &dir,
+            &s,
+            &output,
+            &prepared,
+            &[],
+            None,
+            Some(maps),
+        );
         (
             data.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
             figures,

@@ -24,7 +24,7 @@ use azel_sim::{RunOutput, SimError, Summary};
 
 use azel_report::figures::{self, Figure};
 use azel_report::html::index::{IndexEntry, findings, write_index};
-use azel_report::html::scenario::{ScenarioRun, Warning, write_scenario_report};
+use azel_report::html::scenario::{PageMaps, ScenarioRun, Warning, write_scenario_report_with};
 use azel_report::summary::render_verdicts;
 
 use crate::{Failure, Status};
@@ -83,7 +83,8 @@ fn io_fail(path: &Path) -> impl Fn(std::io::Error) -> Failure + '_ {
 
 /// Writes the figures and `report.html` of a run into `dir` (which holds or will
 /// hold its summary.json and trace.csv); returns the figures. `index_href`
-/// links the page back to an index (`azel paper`).
+/// links the page back to an index (`azel paper`); `maps` are the page's Fig. 6
+/// maps if computed ahead (`azel run`), else they are computed here.
 pub(crate) fn write_figures_and_report(
     dir: &Path,
     s: &Scenario,
@@ -91,6 +92,7 @@ pub(crate) fn write_figures_and_report(
     p: &Resolved,
     extra: &[Figure],
     index_href: Option<&str>,
+    maps: Option<PageMaps>,
 ) -> Result<Vec<Figure>, Failure> {
     let warnings: Vec<Warning> = out
         .summary
@@ -108,7 +110,8 @@ pub(crate) fn write_figures_and_report(
         warnings: &warnings,
         index_href,
     };
-    write_scenario_report(dir, &run).map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))
+    write_scenario_report_with(dir, &run, maps)
+        .map_err(|e| Failure::BadInput(format!("{}: {e}", s.name)))
 }
 
 /// Writes summary.json and trace.csv of a run into `dir`, each atomically
@@ -267,6 +270,7 @@ pub(crate) fn paper(out: Option<&Path>, force: bool) -> Result<Status, Failure> 
                         &d.prepared,
                         extra,
                         Some("../index.html"),
+                        None,
                     )
                 })
             })

@@ -18,7 +18,7 @@ use maud::{Markup, html};
 
 use super::{figure, num, spec_table, write};
 use crate::ReportError;
-use crate::design::{Fig6Map, MapOptions, fig6_maps, in_use};
+use crate::design::{Fig6HeatMap, Fig6Map, MapOptions, fig6_heat_maps, in_use, write_fig6_maps};
 use crate::figures::{Figure, scenario_figures};
 use crate::sc::{ControlMode, DesignChoice, InertialLawChoice, RunOutput, Scenario, Summary};
 use crate::units::{eng, named, split_unit};
@@ -387,6 +387,33 @@ fn fig6_figure(map: Fig6Map) -> Figure {
     }
 }
 
+/// The Fig. 6 maps of a scenario's page, computed ahead of the page by
+/// [`page_maps`] (they depend on the analysis, not on the run).
+#[derive(Debug)]
+pub struct PageMaps(Option<Result<Vec<Fig6HeatMap>, ReportError>>);
+
+/// The Fig. 6 maps [`write_scenario_report`] draws for scenario `s` with the
+/// analysis its run was resolved with (inertial scenarios with an analysis;
+/// none for others), computed but not drawn. `azel run` computes them while the
+/// simulation runs and hands them to [`write_scenario_report_with`]. A failure
+/// is kept and reported by the page, as if computed there.
+pub fn page_maps(s: &Scenario, analysis: Option<&PlatformReport>) -> PageMaps {
+    PageMaps(analysis.filter(|_| has_maps(s)).map(|rep| {
+        let opts = MapOptions {
+            points: MAP_POINTS,
+            ..MapOptions::default()
+        };
+        fig6_heat_maps(rep, &s.sensors.gyro, &opts)
+    }))
+}
+
+/// Whether the page of `s` shows Fig. 6 (an inertial scenario, given an analysis).
+fn has_maps(s: &Scenario) -> bool {
+    s.control
+        .as_ref()
+        .is_some_and(|c| c.mode == ControlMode::Inertial)
+}
+
 /// Draws a run's figures into `dir` (Fig. 6 first for inertial scenarios, then
 /// [`scenario_figures`], then `run.extra`) and writes `dir/report.html`;
 /// returns the figures. `azel run` and `azel paper` both call it.
@@ -395,30 +422,43 @@ fn fig6_figure(map: Fig6Map) -> Figure {
 /// [`ReportError`] if the loops cannot be analysed, a figure cannot be drawn or
 /// the page cannot be written.
 pub fn write_scenario_report(dir: &Path, run: &ScenarioRun) -> Result<Vec<Figure>, ReportError> {
+    write_scenario_report_with(dir, run, None)
+}
+
+/// As [`write_scenario_report`], with the Fig. 6 maps computed ahead
+/// ([`page_maps`] of the same scenario and analysis), or computed here when
+/// `maps` is `None`. The files are the same either way.
+///
+/// # Errors
+/// As [`write_scenario_report`].
+pub fn write_scenario_report_with(
+    dir: &Path,
+    run: &ScenarioRun,
+    maps: Option<PageMaps>,
+) -> Result<Vec<Figure>, ReportError> {
     let s = run.scenario;
+    let analysis = run.analysis;
     let mut figs = Vec::new();
-    let inertial = s
-        .control
-        .as_ref()
-        .is_some_and(|c| c.mode == ControlMode::Inertial);
+    let shown = match &maps {
+        Some(PageMaps(m)) => m.is_some(),
+        None => has_maps(s) && analysis.is_some(),
+    };
     // The Fig. 6 maps (from the analysis) and the run's figures (from the
     // trace) are independent: drawn on two threads, listed in this order.
-    let maps = |rep: &PlatformReport| {
-        let opts = MapOptions {
-            points: MAP_POINTS,
-            ..MapOptions::default()
-        };
-        fig6_maps(rep, &s.sensors.gyro, dir, "svg", &opts)
+    let draw_maps = move || {
+        let PageMaps(m) = maps.unwrap_or_else(|| page_maps(s, analysis));
+        m.map(|m| m.and_then(|m| write_fig6_maps(&m, dir, "svg")))
     };
-    let (maps, run_figs) = match (inertial, run.analysis) {
-        (true, Some(rep)) => std::thread::scope(|sc| {
-            let m = sc.spawn(|| maps(rep));
+    let (maps, run_figs) = if shown {
+        std::thread::scope(|sc| {
+            let m = sc.spawn(draw_maps);
             let f = scenario_figures(s, run.output, run.config, dir);
             // A panic drawing the maps is re-raised here, as if drawn on this thread.
             let m = m.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
-            (Some(m), f)
-        }),
-        _ => (None, scenario_figures(s, run.output, run.config, dir)),
+            (m, f)
+        })
+    } else {
+        (None, scenario_figures(s, run.output, run.config, dir))
     };
     if let Some(m) = maps {
         figs.extend(m?.into_iter().map(fig6_figure));
