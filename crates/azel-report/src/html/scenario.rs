@@ -407,7 +407,8 @@ pub fn page_maps(s: &Scenario, analysis: Option<&PlatformReport>) -> PageMaps {
     }))
 }
 
-/// Whether the page of `s` shows Fig. 6 (an inertial scenario, given an analysis).
+/// Whether the page of `s` shows Fig. 6 when its run has an analysis: an
+/// inertial scenario.
 fn has_maps(s: &Scenario) -> bool {
     s.control
         .as_ref()
@@ -537,6 +538,54 @@ mod tests {
             },
         )
         .expect("well-formed XHTML")
+    }
+
+    #[test]
+    fn maps_computed_ahead_give_the_same_files() {
+        let mut s = azel_scenario::builtin("fig10-inertial-lugre")
+            .expect("a built-in")
+            .load()
+            .expect("loads");
+        s.duration_s = 0.5;
+        let r = azel_scenario::resolve(&s).expect("resolves");
+        let out = r.run().expect("runs");
+        let run = ScenarioRun {
+            scenario: &s,
+            output: &out,
+            design: r.design.as_ref(),
+            config: r.config(),
+            analysis: r.analysis.as_ref(),
+            extra: &[],
+            warnings: &[],
+            index_href: None,
+        };
+        let (here, ahead) = (
+            tempfile::tempdir().expect("tmp"),
+            tempfile::tempdir().expect("tmp"),
+        );
+        let a = write_scenario_report(here.path(), &run).expect("writes");
+        let maps = page_maps(&s, r.analysis.as_ref());
+        let b = write_scenario_report_with(ahead.path(), &run, Some(maps)).expect("writes");
+        let files = |d: &Path| {
+            let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+                .expect("lists")
+                .map(|e| {
+                    let e = e.expect("entry");
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    (name, std::fs::read(e.path()).expect("reads"))
+                })
+                .collect();
+            v.sort();
+            v
+        };
+        let (fa, fb) = (files(here.path()), files(ahead.path()));
+        let names: Vec<&str> = fa.iter().map(|(n, _)| n.as_str()).collect();
+        assert!(
+            names.contains(&"fig6-map-sampled-azimuth.svg") && names.contains(&"report.html"),
+            "{names:?}"
+        );
+        assert_eq!(a.len(), b.len());
+        assert!(fa == fb, "the folders differ");
     }
 
     #[test]
