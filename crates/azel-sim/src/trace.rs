@@ -14,7 +14,9 @@
 //! everywhere but at exact ties (those are std's); rows are gathered into blocks
 //! of about 64 KiB and written whole. Writing the trace of `azel run
 //! fig10-inertial-lugre` (16,001 rows of 22 columns) takes 81 M instructions
-//! against 325 M with `write!` per number (118 M with Ryu's digits; callgrind).
+//! against 325 M with `write!` per number (118 M with Ryu's digits; callgrind);
+//! `cargo bench -p azel-sim --bench trace` times both writers on that trace
+//! (8 ms against 29 ms on a loaded 2-core machine).
 //! The tests check every number against `Display`/`LowerExp` byte for byte: edge
 //! values (zeros, subnormals, every power of ten and two and their neighbours,
 //! whole numbers, `k / 1000`), ties, a million random bit patterns and a million
