@@ -18,7 +18,7 @@ use maud::{Markup, html};
 
 use super::{figure, num, spec_table, write};
 use crate::ReportError;
-use crate::design::{Fig6Map, MapOptions, fig6_maps, in_use};
+use crate::design::{Fig6HeatMap, Fig6Map, MapOptions, fig6_heat_maps, in_use, write_fig6_maps};
 use crate::figures::{Figure, scenario_figures};
 use crate::sc::{ControlMode, DesignChoice, InertialLawChoice, RunOutput, Scenario, Summary};
 use crate::units::{eng, named, split_unit};
@@ -387,6 +387,34 @@ fn fig6_figure(map: Fig6Map) -> Figure {
     }
 }
 
+/// The Fig. 6 maps of a scenario's page, computed ahead of the page by
+/// [`page_maps`] (they depend on the analysis, not on the run).
+#[derive(Debug)]
+pub struct PageMaps(Option<Result<Vec<Fig6HeatMap>, ReportError>>);
+
+/// The Fig. 6 maps [`write_scenario_report`] draws for scenario `s` with the
+/// analysis its run was resolved with (inertial scenarios with an analysis;
+/// none for others), computed but not drawn. `azel run` computes them while the
+/// simulation runs and hands them to [`write_scenario_report_with`]. A failure
+/// is kept and reported by the page, as if computed there.
+pub fn page_maps(s: &Scenario, analysis: Option<&PlatformReport>) -> PageMaps {
+    PageMaps(analysis.filter(|_| has_maps(s)).map(|rep| {
+        let opts = MapOptions {
+            points: MAP_POINTS,
+            ..MapOptions::default()
+        };
+        fig6_heat_maps(rep, &s.sensors.gyro, &opts)
+    }))
+}
+
+/// Whether the page of `s` shows Fig. 6 when its run has an analysis: an
+/// inertial scenario.
+fn has_maps(s: &Scenario) -> bool {
+    s.control
+        .as_ref()
+        .is_some_and(|c| c.mode == ControlMode::Inertial)
+}
+
 /// Draws a run's figures into `dir` (Fig. 6 first for inertial scenarios, then
 /// [`scenario_figures`], then `run.extra`) and writes `dir/report.html`;
 /// returns the figures. `azel run` and `azel paper` both call it.
@@ -395,30 +423,43 @@ fn fig6_figure(map: Fig6Map) -> Figure {
 /// [`ReportError`] if the loops cannot be analysed, a figure cannot be drawn or
 /// the page cannot be written.
 pub fn write_scenario_report(dir: &Path, run: &ScenarioRun) -> Result<Vec<Figure>, ReportError> {
+    write_scenario_report_with(dir, run, None)
+}
+
+/// As [`write_scenario_report`], with the Fig. 6 maps computed ahead
+/// ([`page_maps`] of the same scenario and analysis), or computed here when
+/// `maps` is `None`. The files are the same either way.
+///
+/// # Errors
+/// As [`write_scenario_report`].
+pub fn write_scenario_report_with(
+    dir: &Path,
+    run: &ScenarioRun,
+    maps: Option<PageMaps>,
+) -> Result<Vec<Figure>, ReportError> {
     let s = run.scenario;
+    let analysis = run.analysis;
     let mut figs = Vec::new();
-    let inertial = s
-        .control
-        .as_ref()
-        .is_some_and(|c| c.mode == ControlMode::Inertial);
+    let shown = match &maps {
+        Some(PageMaps(m)) => m.is_some(),
+        None => has_maps(s) && analysis.is_some(),
+    };
     // The Fig. 6 maps (from the analysis) and the run's figures (from the
     // trace) are independent: drawn on two threads, listed in this order.
-    let maps = |rep: &PlatformReport| {
-        let opts = MapOptions {
-            points: MAP_POINTS,
-            ..MapOptions::default()
-        };
-        fig6_maps(rep, &s.sensors.gyro, dir, "svg", &opts)
+    let draw_maps = move || {
+        let PageMaps(m) = maps.unwrap_or_else(|| page_maps(s, analysis));
+        m.map(|m| m.and_then(|m| write_fig6_maps(&m, dir, "svg")))
     };
-    let (maps, run_figs) = match (inertial, run.analysis) {
-        (true, Some(rep)) => std::thread::scope(|sc| {
-            let m = sc.spawn(|| maps(rep));
+    let (maps, run_figs) = if shown {
+        std::thread::scope(|sc| {
+            let m = sc.spawn(draw_maps);
             let f = scenario_figures(s, run.output, run.config, dir);
             // A panic drawing the maps is re-raised here, as if drawn on this thread.
             let m = m.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
-            (Some(m), f)
-        }),
-        _ => (None, scenario_figures(s, run.output, run.config, dir)),
+            (m, f)
+        })
+    } else {
+        (None, scenario_figures(s, run.output, run.config, dir))
     };
     if let Some(m) = maps {
         figs.extend(m?.into_iter().map(fig6_figure));
@@ -497,6 +538,54 @@ mod tests {
             },
         )
         .expect("well-formed XHTML")
+    }
+
+    #[test]
+    fn maps_computed_ahead_give_the_same_files() {
+        let mut s = azel_scenario::builtin("fig10-inertial-lugre")
+            .expect("a built-in")
+            .load()
+            .expect("loads");
+        s.duration_s = 0.5;
+        let r = azel_scenario::resolve(&s).expect("resolves");
+        let out = r.run().expect("runs");
+        let run = ScenarioRun {
+            scenario: &s,
+            output: &out,
+            design: r.design.as_ref(),
+            config: r.config(),
+            analysis: r.analysis.as_ref(),
+            extra: &[],
+            warnings: &[],
+            index_href: None,
+        };
+        let (here, ahead) = (
+            tempfile::tempdir().expect("tmp"),
+            tempfile::tempdir().expect("tmp"),
+        );
+        let a = write_scenario_report(here.path(), &run).expect("writes");
+        let maps = page_maps(&s, r.analysis.as_ref());
+        let b = write_scenario_report_with(ahead.path(), &run, Some(maps)).expect("writes");
+        let files = |d: &Path| {
+            let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(d)
+                .expect("lists")
+                .map(|e| {
+                    let e = e.expect("entry");
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    (name, std::fs::read(e.path()).expect("reads"))
+                })
+                .collect();
+            v.sort();
+            v
+        };
+        let (fa, fb) = (files(here.path()), files(ahead.path()));
+        let names: Vec<&str> = fa.iter().map(|(n, _)| n.as_str()).collect();
+        assert!(
+            names.contains(&"fig6-map-sampled-azimuth.svg") && names.contains(&"report.html"),
+            "{names:?}"
+        );
+        assert_eq!(a.len(), b.len());
+        assert!(fa == fb, "the folders differ");
     }
 
     #[test]
