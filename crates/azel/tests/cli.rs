@@ -739,7 +739,7 @@ fn impossible_timing_exits_2_naming_the_field_and_range() {
     );
     d.azel(&["run", "rate.toml"])
         .code(2)
-        .stderr_has("rate.toml:7:")
+        .stderr_has("rate.toml:6:")
         .stderr_has("simulation.step_s")
         .stderr_has("whole number");
     // Without a step the default is one per sample, whatever the rate.
