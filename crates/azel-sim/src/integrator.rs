@@ -680,11 +680,8 @@ impl Integrator {
         let base_mid = self.base_at(self.t + 0.5 * s);
         let base_end = self.base_at(self.t + s);
         self.base_end = (self.t + s, base_end);
-        // The base at the gyro's split points (a command change inside the step).
-        let base_split = shift.map(|d| {
-            let t = self.t;
-            [0.5 * d.a_s, d.a_s, 0.5 * (d.a_s + s)].map(|x| self.base_at(t + x))
-        });
+        // The base's part of the inertial rates at the step's start.
+        let w_start = [self.omega[0] - self.y[V], self.omega[1] - self.y[V + 1]];
         let m = &self.model;
         let modes = &self.modes;
         let y0 = &self.y;
@@ -756,8 +753,10 @@ impl Integrator {
                 y1[j] += s / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
             }
             let ks = [&k1, &k2, &k3, &k4];
-            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, base_split);
-            return (lift(&y1, 2), gyro);
+            let y1 = lift(&y1, 2);
+            let ends = (w_start, &base_end, y1[Q]);
+            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
+            return (y1, gyro);
         }
         // Coefficients per component: e^{x/2}, (s/2) phi1(x/2), e^x and the weights.
         let mut e2 = [1.0; N];
@@ -826,16 +825,22 @@ impl Integrator {
         if blocks.clone().next().is_none() {
             // The angles and rates have no linear part: their stages are RK4's.
             let ks = [&nu, &na, &nb, &nc];
-            gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, base_split);
+            let ends = (w_start, &base_end, lift(&y1, 2)[Q]);
+            gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
         }
         (lift(&y1, 2), gyro)
     }
 
     /// What the gyros are fed over a step of length `s` from `y0` with stages
     /// `k`: the parabola through the mid-step rates, or with a command change
-    /// inside the step (`shift`, the base at its split points `base_split`)
-    /// two parabolas meeting at the change; the first-order hold with a
-    /// two-mass axis.
+    /// inside the step (`shift`) two parabolas meeting at the change; the
+    /// first-order hold with a two-mass axis. `ends`: the base's part of the
+    /// rates at the start, and the base and azimuth angle at the end.
+    ///
+    /// At the split points the axis rates come from the continuous extension
+    /// plus the drive's exact response; the base's part, smooth across the
+    /// change, from its parabola through the start, middle and end (the order
+    /// of the hold itself), so the split costs no base evaluation.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn gyro_input(
@@ -846,26 +851,67 @@ impl Integrator {
         base_mid: &BaseState,
         trig: &AngleTrig,
         shift: Option<DriveShift>,
-        base_split: Option<[BaseState; 3]>,
+        (w_start, base_end, psi_end): ([f64; 2], &BaseState, f64),
     ) -> GyroInput {
         if m.resonance(0).is_some() || m.resonance(1).is_some() {
             return GyroInput::Linear;
         }
-        match (shift, base_split) {
-            (Some(d), Some(bases)) if s > 0.0 => {
+        let off = shift.map_or(([0.0; 2], [0.0; 2]), |d| (d.angle[1], d.rate[1]));
+        let mid = Self::dense_at(y0, s, k, 0.5, base_mid, trig, off);
+        match shift {
+            Some(d) if s > 0.0 => {
+                let v_mid = Self::dense_rates(y0, s, k, 0.5, off.1);
+                let w_mid = [mid[0] - v_mid[0], mid[1] - v_mid[1]];
+                let w_end = base_end.projected_rates_sin_cos(trig.sin_cos(0, psi_end));
                 let thetas = [0.5 * d.a_s / s, d.a_s / s, 0.5 * (d.a_s + s) / s];
                 let mut rates = [[0.0; 2]; 3];
                 for j in 0..3 {
-                    let off = (d.angle[j + 3], d.rate[j + 3]);
-                    rates[j] = Self::dense_at(y0, s, k, thetas[j], &bases[j], trig, off);
+                    let th = thetas[j];
+                    let v = Self::dense_rates(y0, s, k, th, d.rate[j + 3]);
+                    // Lagrange's parabola through theta = 0, 1/2, 1.
+                    let l = [
+                        (2.0 * th - 1.0) * (th - 1.0),
+                        4.0 * th * (1.0 - th),
+                        th * (2.0 * th - 1.0),
+                    ];
+                    for i in 0..2 {
+                        rates[j][i] = v[i] + l[0] * w_start[i] + l[1] * w_mid[i] + l[2] * w_end[i];
+                    }
                 }
                 GyroInput::Split { a_s: d.a_s, rates }
             }
-            _ => {
-                let off = shift.map_or(([0.0; 2], [0.0; 2]), |d| (d.angle[1], d.rate[1]));
-                GyroInput::Parabola(Self::dense_at(y0, s, k, 0.5, base_mid, trig, off))
-            }
+            _ => GyroInput::Parabola(mid),
         }
+    }
+
+    /// The continuous extension's weights at `theta` (`b_1`, `b_2 = b_3`, `b_4`).
+    #[inline]
+    fn dense_weights(theta: f64) -> (f64, f64, f64) {
+        if theta == 0.5 {
+            (5.0 / 24.0, 1.0 / 6.0, -1.0 / 24.0)
+        } else {
+            let (t2, t3) = (theta * theta, theta * theta * theta);
+            (
+                theta - 1.5 * t2 + 2.0 / 3.0 * t3,
+                t2 - 2.0 / 3.0 * t3,
+                -0.5 * t2 + 2.0 / 3.0 * t3,
+            )
+        }
+    }
+
+    /// The axis rates at `theta s` by the continuous extension, plus `shift`
+    /// (the drive's exact response there), rad/s.
+    #[inline]
+    fn dense_rates(
+        y0: &[f64; N],
+        s: f64,
+        k: [&[f64; N]; 4],
+        theta: f64,
+        shift: [f64; 2],
+    ) -> [f64; 2] {
+        let (b1, b2, b4) = Self::dense_weights(theta);
+        let at = |j: usize| y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j]);
+        [at(V) + shift[0], at(V + 1) + shift[1]]
     }
 
     /// The inertial rates at `theta s` into a step of length `s` from `y0` with
@@ -886,16 +932,7 @@ impl Integrator {
         trig: &AngleTrig,
         (angle, rate): ([f64; 2], [f64; 2]),
     ) -> [f64; 2] {
-        let (b1, b2, b4) = if theta == 0.5 {
-            (5.0 / 24.0, 1.0 / 6.0, -1.0 / 24.0)
-        } else {
-            let (t2, t3) = (theta * theta, theta * theta * theta);
-            (
-                theta - 1.5 * t2 + 2.0 / 3.0 * t3,
-                t2 - 2.0 / 3.0 * t3,
-                -0.5 * t2 + 2.0 / 3.0 * t3,
-            )
-        };
+        let (b1, b2, b4) = Self::dense_weights(theta);
         let at = |j: usize| y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j]);
         let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0]));
         [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]]
