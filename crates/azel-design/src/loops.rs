@@ -449,6 +449,12 @@ impl RatePlant {
         g[n] = 1.0;
         (a, b, g)
     }
+
+    /// The drive-to-gyro-output path ([`RatePlant::with_gyro`]) as a state space.
+    pub fn gyro_path(&self, gyro: &GyroParams) -> StateSpace {
+        let (a, b, c) = self.with_gyro(gyro);
+        StateSpace { a, b, c, d: 0.0 }
+    }
 }
 
 impl RatePlant {
@@ -799,16 +805,7 @@ impl SampledOuterLoop {
         scale: &crate::paper::GyroLoop,
     ) -> Result<Self, DesignError> {
         let t = timing.sample_time_s;
-        let (ga, gb, grow) = plant.with_gyro(gyro);
-        let p_gyro = SampledPlant::from_state_space(
-            &StateSpace {
-                a: ga,
-                b: gb,
-                c: grow,
-                d: 0.0,
-            },
-            timing,
-        )?;
+        let p_gyro = SampledPlant::from_state_space(&plant.gyro_path(gyro), timing)?;
         Ok(SampledOuterLoop {
             plant: plant.clone(),
             gyro: *gyro,

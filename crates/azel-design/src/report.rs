@@ -748,16 +748,7 @@ pub fn cascade_loops_with(
     let (ikp, iki) = (c.inner_kp_v_s_per_rad, c.inner_ki_v_per_rad);
     let inner_c = Tf::pi(ikp, iki).series(&tach_tf);
     let p_tach = SampledPlant::from_state_space(&plant.path(&plant.tach), timing)?;
-    let (ga, gb, grow) = plant.with_gyro(gyro);
-    let p_gyro = SampledPlant::from_state_space(
-        &crate::tf::StateSpace {
-            a: ga,
-            b: gb,
-            c: grow,
-            d: 0.0,
-        },
-        timing,
-    )?;
+    let p_gyro = SampledPlant::from_state_space(&plant.gyro_path(gyro), timing)?;
     let cmd = loops::chain_coeffs(dynamics.command, ts)?;
     let gyr = loops::chain_coeffs(dynamics.gyro, ts)?;
     let nc = |w: f64| loops::chain_freq_response(&cmd, ts, w);

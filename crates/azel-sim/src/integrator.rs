@@ -909,9 +909,23 @@ impl Integrator {
         theta: f64,
         shift: [f64; 2],
     ) -> [f64; 2] {
-        let (b1, b2, b4) = Self::dense_weights(theta);
-        let at = |j: usize| y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j]);
-        [at(V) + shift[0], at(V + 1) + shift[1]]
+        let b = Self::dense_weights(theta);
+        [
+            Self::dense_value(y0, s, k, b, V) + shift[0],
+            Self::dense_value(y0, s, k, b, V + 1) + shift[1],
+        ]
+    }
+
+    /// Component `j` of the continuous extension with weights `b`.
+    #[inline]
+    fn dense_value(
+        y0: &[f64; N],
+        s: f64,
+        k: [&[f64; N]; 4],
+        (b1, b2, b4): (f64, f64, f64),
+        j: usize,
+    ) -> f64 {
+        y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j])
     }
 
     /// The inertial rates at `theta s` into a step of length `s` from `y0` with
@@ -932,8 +946,8 @@ impl Integrator {
         trig: &AngleTrig,
         (angle, rate): ([f64; 2], [f64; 2]),
     ) -> [f64; 2] {
-        let (b1, b2, b4) = Self::dense_weights(theta);
-        let at = |j: usize| y0[j] + s * (b1 * k[0][j] + b2 * (k[1][j] + k[2][j]) + b4 * k[3][j]);
+        let b = Self::dense_weights(theta);
+        let at = |j: usize| Self::dense_value(y0, s, k, b, j);
         let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0]));
         [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]]
     }
