@@ -12,11 +12,12 @@
 //! The runs differ in their motion, so the ratio holds the source's own cost and
 //! that of the friction events the motion causes.
 //!
-//! Measured 2026-12-15 (shared 2-core machine, the integrator before its speed
-//! rewrite): PSD 1.34 x (7,258 friction events against 1,336), CSV 1.27 x (1,386
-//! events), two-mass 6.5 x (142,788 events: the lightly damped motor side,
-//! zeta = 0.01, reverses under LuGre at every ring of the shaft). None within the
-//! issue's 25 % yet; the event count, not the sources themselves, dominates.
+//! Measured 2026-12-15 (2-core machine, one step per sample, the command change
+//! inside the step): PSD 1.50 x (7,256 friction events against 1,328), CSV
+//! 1.20 x (1,386 events), two-mass 5.2 x (53,784 events at the two-mass default
+//! of two steps per sample: the lightly damped motor side, zeta = 0.01, reverses
+//! under LuGre at every ring of the shaft). The CSV source is within the issue's
+//! 25 %; for the others the event count, not the sources themselves, dominates.
 //!
 //! Run: `cargo bench -p azel-sim --bench environment`.
 
