@@ -33,21 +33,29 @@ use azel_sim::setup::{Commands, Profile};
 
 const SAMPLES: usize = 300;
 
-fn mismatch(step_s: f64, tach: SensorSide) -> f64 {
-    let mut s = builtin("fig10-inertial-lugre").unwrap().load().unwrap();
+/// The built-in `name`, frictionless and without base motion, with the
+/// two-mass elevation (encoder on the motor, tachometer on `tach`), at step
+/// `step_s`, every sample traced, [`SAMPLES`] long.
+fn two_mass(name: &str, step_s: f64, tach: SensorSide) -> azel_scenario::Scenario {
+    let mut s = builtin(name).unwrap().load().unwrap();
     s.plant.friction_model = FrictionModel::None;
     s.base_motion = azel_plant::BaseMotion::None;
-    let r = Resonance {
+    s.plant.elevation.resonance = Some(Resonance {
         motor_inertia_kg_m2: 4.0,
         stiffness_nm_per_rad: 2.0e6,
         damping_nm_s_per_rad: 20.0,
         encoder: SensorSide::Motor,
         tachometer: tach,
-    };
-    s.plant.elevation.resonance = Some(r);
+    });
     s.simulation.step_s = step_s;
     s.simulation.trace_rate_hz = 1000.0;
     s.duration_s = SAMPLES as f64 * 1e-3;
+    s
+}
+
+fn mismatch(step_s: f64, tach: SensorSide) -> f64 {
+    let mut s = two_mass("fig10-inertial-lugre", step_s, tach);
+    let r = s.plant.elevation.resonance.unwrap();
     let c = s.control.as_mut().unwrap();
     c.mode = ControlMode::Inertial;
     c.filters.elevation.command.push(FilterKind::Notch {
@@ -131,20 +139,8 @@ fn cascade_with_mode_and_filters_matches_the_design_model() {
 }
 
 fn position_mismatch(step_s: f64) -> f64 {
-    let mut s = builtin("fig8-position-steps").unwrap().load().unwrap();
-    s.plant.friction_model = FrictionModel::None;
-    s.base_motion = azel_plant::BaseMotion::None;
-    let r = Resonance {
-        motor_inertia_kg_m2: 4.0,
-        stiffness_nm_per_rad: 2.0e6,
-        damping_nm_s_per_rad: 20.0,
-        encoder: SensorSide::Motor,
-        tachometer: SensorSide::Motor,
-    };
-    s.plant.elevation.resonance = Some(r);
-    s.simulation.step_s = step_s;
-    s.simulation.trace_rate_hz = 1000.0;
-    s.duration_s = SAMPLES as f64 * 1e-3;
+    let mut s = two_mass("fig8-position-steps", step_s, SensorSide::Motor);
+    let r = s.plant.elevation.resonance.unwrap();
     let c = s.control.as_mut().unwrap();
     c.mode = ControlMode::Position;
     c.filters.elevation.command.push(FilterKind::Notch {
