@@ -23,6 +23,20 @@
 //! LuGre axis changes side of `g`. The breakaway torque thus holds an axis exactly,
 //! and events do not cost the method its order.
 //!
+//! **LuGre reversals.** Up to a located reversal the right-hand side stays on
+//! the branch of the last one (`|v|` taken as `direction v`,
+//! `azel_plant::friction::lugre::terms_on`), so a trial step that crosses
+//! zero is the smooth continuation of the branch and its continuous extension
+//! is accurate past the crossing. The zero is found on that extension (no
+//! plant evaluation, error `O(h^4)`), a trial step is aimed just past it, and
+//! the reversal is taken there if it lands within a window past the zero
+//! (`reversal_window_s`: 1 ns, widened as `h^4` at long steps, 10 us at 1 ms),
+//! else Newton steps and the regula falsi narrow it to the window. Before, the
+//! law followed the sign of `v` inside a step, so a crossing step straddled
+//! the kink and its estimate was off by microseconds: a reversal cost about
+//! 21 evaluations beyond its step, now about 9 (with noisy sensors, 12,800
+//! reversals in the paper's 160 s: 1.15 M evaluations in all before, 0.76 M now).
+//!
 //! **Current loop.** The drive torque follows the held torque command through
 //! the exact first-order lag of `azel_plant::actuator::CurrentLoop`,
 //! `T(t) = T_c + (T_0 - T_c) e^{-w_c (t - t_0)}` from the instant `t_0` the
@@ -105,13 +119,29 @@ use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
 const EVENT_TIME_TOL_S: f64 = 1e-12;
-/// Bracket of a LuGre velocity reversal located from its Hermite estimate, s:
-/// the reversal is taken within this much past the zero of the velocity. LuGre
+/// Bracket of a LuGre velocity reversal at short steps, s: the reversal is
+/// taken within this much past the zero of the velocity (`reversal_window_s`). LuGre
 /// is continuous at `v = 0` (only its derivative kinks), so the kink falling this
 /// far off the step boundary, where the velocity is `|a| delta`, costs a local
 /// error of order `jump x |a| delta^2`, far below the step's own
 /// (`tests/convergence.rs` keeps the fourth order down to 1e-12 rad).
 const LUGRE_REVERSAL_BRACKET_S: f64 = 1e-9;
+/// The window past the zero of the velocity within which a LuGre reversal
+/// located in a trial step of length `s` is taken, s: [`LUGRE_REVERSAL_BRACKET_S`],
+/// widened to `10 us (s / 1 ms)^4` at long steps. The kink falling `delta` off
+/// the step boundary costs a local error of order `|a| delta^2` in the bristle
+/// deflection (1e-10 rad at `|a| = 1 rad/s^2` and 10 us, a friction impulse
+/// the presliding spring absorbs in milliseconds), which scales as `s^8` with
+/// the window, far below the step's own `O(s^5)`. Where the command changes
+/// inside the step, the trial steps' own kink (module docs) puts their zero
+/// microseconds off the estimate; with the window the first trial step is the
+/// answer for three reversals in four at 1 ms.
+#[inline]
+fn reversal_window_s(s: f64) -> f64 {
+    let r = s / 1e-3;
+    LUGRE_REVERSAL_BRACKET_S.max(1e-5 * (r * r) * (r * r))
+}
+
 /// A bristle deflection beyond this is taken as divergence, rad.
 const MAX_BRISTLE_RAD: f64 = 1.0;
 
@@ -161,6 +191,17 @@ pub struct Integrator {
     gyro_partial: [GyroStep; 2],
     /// Which of `gyro_partial` the next new length replaces.
     gyro_partial_next: usize,
+    /// The stages of the last rigid trial step, for its continuous extension.
+    dense: DenseStep,
+}
+
+/// What a trial step on rigid axes leaves for its continuous extension: the
+/// length and the stages (RK4's slopes for the angles and rates, which have no
+/// linear part).
+#[derive(Debug, Clone, Copy)]
+struct DenseStep {
+    s: f64,
+    k: [[f64; N]; 4],
 }
 
 /// The largest distance of a stage's time from the base anchor, s (then the
@@ -310,6 +351,10 @@ impl Integrator {
             base_anchor: base_now,
             gyro_partial: [GyroStep::new(&gyro_params, step_s); 2],
             gyro_partial_next: 0,
+            dense: DenseStep {
+                s: 0.0,
+                k: [[0.0; N]; 4],
+            },
         }
     }
 
@@ -756,6 +801,10 @@ impl Integrator {
             let y1 = lift(&y1, 2);
             let ends = (w_start, &base_end, y1[Q]);
             let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
+            self.dense = DenseStep {
+                s,
+                k: [k1, k2, k3, k4],
+            };
             return (y1, gyro);
         }
         // Coefficients per component: e^{x/2}, (s/2) phi1(x/2), e^x and the weights.
@@ -827,6 +876,10 @@ impl Integrator {
             let ks = [&nu, &na, &nb, &nc];
             let ends = (w_start, &base_end, lift(&y1, 2)[Q]);
             gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
+            self.dense = DenseStep {
+                s,
+                k: [nu, na, nb, nc],
+            };
         }
         (lift(&y1, 2), gyro)
     }
@@ -1001,6 +1054,68 @@ impl Integrator {
         best
     }
 
+    /// Where the velocity of `axis` crosses zero within the last trial step
+    /// (length `s`, rigid axes), found on the step's continuous extension
+    /// (`dense_weights`, plus the drive's exact response where the command
+    /// changes inside the step), with the extension's slope there (rad/s^2): no
+    /// plant evaluation, local error `O(s^4)` like the Hermite estimate's.
+    fn extension_reversal(&self, axis: usize, s: f64) -> (f64, f64) {
+        let d = &self.dense;
+        debug_assert_eq!(d.s, s);
+        let k = [&d.k[0], &d.k[1], &d.k[2], &d.k[3]];
+        let profile = self
+            .pending
+            .filter(|&(tc, _)| tc < self.t + s)
+            .map(|(tc, new)| {
+                let inertia = &self.model.params.inertia;
+                let j = [inertia.azimuth_kg_m2(self.y[Q + 1]), inertia.iyy2_kg_m2][axis];
+                (self.switching_profile(axis, tc - self.t, new[axis]), j)
+            });
+        let v = |th: f64| {
+            Self::dense_value(&self.y, s, k, Self::dense_weights(th), V + axis)
+                + profile.map_or(0.0, |(p, j)| p.moments(th * s).0 / j)
+        };
+        let direction = self.modes[axis].direction();
+        // Illinois regula falsi on the extension: `lo` short of the zero, `hi` past.
+        let (mut lo, mut g_lo) = (0.0, (direction * v(0.0)).max(0.0));
+        let (mut hi, mut g_hi) = (1.0, (direction * v(1.0)).min(0.0));
+        let mut side = 0i8;
+        for _ in 0..100 {
+            if hi - lo <= 1e-14 {
+                break;
+            }
+            let secant = lo + (hi - lo) * g_lo / (g_lo - g_hi);
+            let margin = 1e-3 * (hi - lo);
+            let m = if secant.is_finite() {
+                secant.max(lo + margin).min(hi - margin)
+            } else {
+                0.5 * (lo + hi)
+            };
+            let g_m = direction * v(m);
+            if g_m < 0.0 {
+                (hi, g_hi) = (m, g_m);
+                if side == -1 {
+                    g_lo *= 0.5;
+                }
+                side = -1;
+            } else {
+                (lo, g_lo) = (m, g_m);
+                if side == 1 {
+                    g_hi *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        // The slope: the weights' derivatives, plus the drive's torque there.
+        let (t, t2) = (hi, hi * hi);
+        let j = V + axis;
+        let slope = (1.0 - 3.0 * t + 2.0 * t2) * k[0][j]
+            + (2.0 * t - 2.0 * t2) * (k[1][j] + k[2][j])
+            + (2.0 * t2 - t) * k[3][j]
+            + profile.map_or(0.0, |(p, jj)| p.at(hi * s) / jj);
+        (hi * s, slope)
+    }
+
     /// Where the velocity of `axis` crosses zero within a trial step of length
     /// `s` ending in `y1`, estimated from the cubic Hermite interpolant of the
     /// velocity through its values and accelerations at both ends (two derivative
@@ -1008,8 +1123,9 @@ impl Integrator {
     /// there (rad/s^2); `None` without a sign change. When the command changes
     /// inside the step the cubic interpolates the velocity less the drive's
     /// exact response (the shifted variable, smooth) and the response is added
-    /// back: the kink no longer spoils the estimate (with noisy sensors the
-    /// located reversals took 36 derivative evaluations each, now 21).
+    /// back: the kink no longer spoils the estimate. Used on two-mass axes,
+    /// whose steps leave no continuous extension
+    /// ([`Integrator::extension_reversal`] on rigid ones).
     fn reversal_estimate(&mut self, axis: usize, s: f64, y1: &[f64; N]) -> Option<(f64, f64)> {
         let (v0, v1) = (self.y[V + axis], y1[V + axis]);
         if v0 == 0.0 || v0.signum() == v1.signum() {
@@ -1080,15 +1196,16 @@ impl Integrator {
     /// Bracketed root search for the event of `axis` over the step length: returns
     /// the step length just past the crossing and the state there.
     ///
-    /// A LuGre velocity reversal is first tried at its Hermite estimate
-    /// ([`Integrator::reversal_estimate`]) and refined by Newton steps with the
-    /// interpolant's slope: a trial past the zero by less than
-    /// [`LUGRE_REVERSAL_BRACKET_S`]
-    /// (its velocity over the slope) is the answer (usually one or two trial steps
-    /// instead of about seven); otherwise the search goes on from the bracket so
-    /// narrowed (Illinois regula falsi to the same bracket). The static law's
-    /// arrival at rest (which sets the velocity to zero and decides sticking
-    /// there) and breakaway keep the regula falsi to [`EVENT_TIME_TOL_S`].
+    /// A LuGre velocity reversal is first tried at its estimate (the
+    /// continuous extension's zero on rigid axes, [`Integrator::extension_reversal`];
+    /// the Hermite cubic's on two-mass axes, [`Integrator::reversal_estimate`])
+    /// and refined by Newton steps with the estimate's slope: a trial past the
+    /// zero by less than the window (`reversal_window_s`; its velocity over the
+    /// slope) is the answer (one trial step for most); otherwise the search goes
+    /// on from the bracket so narrowed (Illinois regula falsi to the same
+    /// window). The static law's arrival at rest (which sets the velocity to
+    /// zero and decides sticking there) and breakaway keep the regula falsi to
+    /// [`EVENT_TIME_TOL_S`].
     fn locate(
         &mut self,
         axis: usize,
@@ -1104,11 +1221,15 @@ impl Integrator {
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
         if kind == Event::Reversal
             && self.model.params.friction_model == FrictionModel::Lugre
-            && let Some((m, slope)) = self.reversal_estimate(axis, s, &y_end.0)
+            && let Some((m, slope)) = if self.has_resonance {
+                self.reversal_estimate(axis, s, &y_end.0)
+            } else {
+                Some(self.extension_reversal(axis, s))
+            }
         {
             // g = direction v falls through zero: its slope is sgn(v0) v'.
             let dg = self.y[V + axis].signum() * slope;
-            let eps = LUGRE_REVERSAL_BRACKET_S;
+            let eps = reversal_window_s(s);
             // Aim half the bracket past the zero; accept a probe past it whose
             // distance to the zero (-g / g', to first order) is below the bracket;
             // else a Newton step with the interpolant's slope.
@@ -1137,7 +1258,7 @@ impl Integrator {
         let tol = if kind == Event::Reversal
             && self.model.params.friction_model == FrictionModel::Lugre
         {
-            LUGRE_REVERSAL_BRACKET_S
+            reversal_window_s(s)
         } else {
             EVENT_TIME_TOL_S
         };
@@ -1243,6 +1364,11 @@ impl Integrator {
         let w = base1.projected_rates_sin_cos(self.trig.sin_cos(0, y1[Q]));
         let omega1 = [y1[V] + w[0], y1[V + 1] + w[1]];
         match gyro {
+            // A step of at most the event tolerance (a reversal at the step's
+            // start): the gyro is held (its change is below 1e-12 of its rate;
+            // the holds' coefficients, divided by the step's square, would only
+            // amplify rounding).
+            _ if s <= EVENT_TIME_TOL_S => {}
             GyroInput::Parabola(w_mid) => {
                 let step = self.gyro_step_for(s);
                 for i in 0..2 {

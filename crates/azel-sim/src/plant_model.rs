@@ -449,8 +449,13 @@ impl PlantModel {
                     let tf = stribeck::sliding_torque_nm(f, direction, v);
                     ((net_f - tf) / j_f, 0.0)
                 }
-                (FrictionModel::Lugre, _) => {
-                    let lt = lugre::terms(f, v, y[Z + i]);
+                (FrictionModel::Lugre, mode) => {
+                    // Up to a located reversal, the branch of the last one.
+                    let direction = match mode {
+                        AxisMode::Sliding { direction } => direction,
+                        AxisMode::Stuck => v.signum(),
+                    };
+                    let lt = lugre::terms_on(f, direction, v, y[Z + i]);
                     ((net_f - lt.torque_nm) / j_f, lt.z_dot)
                 }
             };

@@ -33,8 +33,18 @@ pub struct LuGreTerms {
 /// and of the viscous term is that of the sign of `v`).
 #[inline]
 pub fn terms(f: &AxisFriction, v_rad_s: f64, z_rad: f64) -> LuGreTerms {
-    let side = f.side(v_rad_s);
-    let speed = v_rad_s.abs();
+    terms_on(f, if v_rad_s >= 0.0 { 1.0 } else { -1.0 }, v_rad_s, z_rad)
+}
+
+/// Eq. (16) on the branch of `direction` (`+1` or `-1`): `|v|` taken as
+/// `direction v`, and that side's `g` and viscous term. Equal to [`terms`] where
+/// `v` has the sign of `direction`; past a zero of `v` it is the branch's smooth
+/// continuation, which an integrator uses up to a located reversal so that no
+/// step straddles the kink of `|v|` (the kink of eq. (16) at `v = 0`).
+#[inline]
+pub fn terms_on(f: &AxisFriction, direction: f64, v_rad_s: f64, z_rad: f64) -> LuGreTerms {
+    let side = f.side(direction);
+    let speed = direction * v_rad_s;
     let g = side.stribeck_nm(speed);
     let l = &f.lugre;
     let rate = l.sigma0_nm_per_rad * speed / g;
