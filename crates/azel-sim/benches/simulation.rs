@@ -15,7 +15,12 @@
 //!   (consumer-MEMS gyro, tachometer noise and ripple, encoder counts and
 //!   interpolation error), the actuator errors (12-bit commands, torque ripple and
 //!   cogging), both, and the timing models (a 2 kHz current loop and 5 us of
-//!   sampling jitter, through `simulate`, against the ideal `simulate`).
+//!   sampling jitter, through `simulate`, against the ideal `simulate`);
+//! - the sensor error models alone: the ideal loop with the sensor-errors
+//!   group's sensing also computed at every sample and discarded, which
+//!   separates what the models cost (noise draws, quantizers, ripple) from what
+//!   the plant's response to them costs (the noise reverses the axes about ten
+//!   times as often, each reversal a located event).
 //!
 //! Run: `cargo bench -p azel-sim --bench simulation`.
 
@@ -152,6 +157,35 @@ fn run_closed_loop(s: &RunSpec) -> f64 {
     black_box(it.state()[0])
 }
 
+/// The ideal closed loop of `ideal`, with the sensing of `errors` computed at
+/// every sample as well and discarded: the cost of the sensor error models
+/// themselves (noise draws, quantizers, ripple), the plant and the loop
+/// unchanged.
+fn run_closed_loop_measuring(ideal: &RunSpec, errors: &RunSpec) -> f64 {
+    let mut cl = ClosedLoop::new(ideal.closed_loop().unwrap()).unwrap();
+    let mut it = integrator_for(ideal);
+    let mut sensing = Sensing::new(ideal).unwrap();
+    let mut erroneous = Sensing::new(errors).unwrap();
+    let period = ideal.simulation.sample_period_s();
+    let steps = ideal.simulation.steps_per_sample();
+    let delay = ideal.simulation.computation_delay_s;
+    let n = (ideal.duration_s / period).round() as u64;
+    let mut held = [0.0; 2];
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for k in 0..n {
+        let t = k as f64 / ideal.simulation.control_rate_hz;
+        let meas = sensing.measure(ideal, &it);
+        black_box(erroneous.measure(errors, &it));
+        let u = realize_command(ideal, cl.command(t, &meas));
+        it.advance_steps_switching([held, u], t + delay, t, 1, steps)
+            .unwrap();
+        held = u;
+    }
+    let allocs = ALLOCS.load(Ordering::Relaxed) - before;
+    assert_eq!(allocs, 0, "the closed sample loop allocated {allocs} times");
+    black_box(it.state()[0])
+}
+
 /// This thread's CPU time, s: from `/proc/thread-self/schedstat` (time on a CPU,
 /// ns) on Linux, so a machine shared with other builds does not count their
 /// time; the wall clock elsewhere.
@@ -220,8 +254,11 @@ fn bench(c: &mut Criterion) {
     let timing_spec = resolved(&timing);
     // Interleaved rounds, the best CPU time of each configuration: the machine
     // is shared, and the least disturbed run is the cost.
-    let mut best = [f64::INFINITY; 5];
+    let mut best = [f64::INFINITY; 6];
     for _ in 0..ROUNDS {
+        best[5] = best[5].min(best_of(1, || {
+            run_closed_loop_measuring(spec, &groups[0].2);
+        }));
         best[0] = best[0].min(best_of(1, || {
             run_closed_loop(spec);
         }));
@@ -258,6 +295,12 @@ fn bench(c: &mut Criterion) {
             n.steps,
         );
     }
+    println!(
+        "the sensor error models alone (computed every sample beside the ideal sensing, the ideal loop run): 160 s in {:.3} s, {:.3} x the ideal ({:+.1} %)",
+        best[5],
+        best[5] / wall,
+        100.0 * (best[5] / wall - 1.0)
+    );
     let w0 = best_of(ROUNDS, || {
         azel_sim::simulate(spec).unwrap();
     });
