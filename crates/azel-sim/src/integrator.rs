@@ -1036,6 +1036,9 @@ impl Integrator {
         mid: GyroInput,
     ) -> Option<(usize, Event, f64, Trial)> {
         let mut best: Option<(usize, Event, f64, Trial)> = None;
+        // The crossing step's extension: each axis's search starts from it (the
+        // first axis's trial steps replace `self.dense`).
+        let dense = self.dense;
         for axis in 0..2 {
             let Some((kind, g1)) = self.event_value(axis, y1, self.t + s) else {
                 continue;
@@ -1043,6 +1046,7 @@ impl Integrator {
             if g1 >= 0.0 {
                 continue;
             }
+            self.dense = dense;
             let (s_hit, y_hit) = self.locate(axis, kind, s, g1, (*y1, mid));
             if best.as_ref().is_none_or(|b| s_hit < b.2) {
                 best = Some((axis, kind, s_hit, y_hit));
