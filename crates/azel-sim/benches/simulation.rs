@@ -135,48 +135,31 @@ fn actuator_errors_on(s: &mut Scenario) {
 /// each command taking effect after the computation delay as `simulate` applies
 /// it.
 fn run_closed_loop(s: &RunSpec) -> f64 {
-    let mut cl = ClosedLoop::new(s.closed_loop().unwrap()).unwrap();
-    let mut it = integrator_for(s);
-    let mut sensing = Sensing::new(s).unwrap();
-    let period = s.simulation.sample_period_s();
-    let steps = s.simulation.steps_per_sample();
-    let delay = s.simulation.computation_delay_s;
-    let n = (s.duration_s / period).round() as u64;
-    let mut held = [0.0; 2];
-    let before = ALLOCS.load(Ordering::Relaxed);
-    for k in 0..n {
-        let t = k as f64 / s.simulation.control_rate_hz;
-        let meas = sensing.measure(s, &it);
-        let u = realize_command(s, cl.command(t, &meas));
-        it.advance_steps_switching([held, u], t + delay, t, 1, steps)
-            .unwrap();
-        held = u;
-    }
-    let allocs = ALLOCS.load(Ordering::Relaxed) - before;
-    assert_eq!(allocs, 0, "the closed sample loop allocated {allocs} times");
-    black_box(it.state()[0])
+    run_closed_loop_measuring(s, None)
 }
 
-/// The ideal closed loop of `ideal`, with the sensing of `errors` computed at
-/// every sample as well and discarded: the cost of the sensor error models
-/// themselves (noise draws, quantizers, ripple), the plant and the loop
+/// The closed loop of `spec`; with `errors`, that scenario's sensing is
+/// computed at every sample as well and discarded: the cost of the sensor error
+/// models themselves (noise draws, quantizers, ripple), the plant and the loop
 /// unchanged.
-fn run_closed_loop_measuring(ideal: &RunSpec, errors: &RunSpec) -> f64 {
-    let mut cl = ClosedLoop::new(ideal.closed_loop().unwrap()).unwrap();
-    let mut it = integrator_for(ideal);
-    let mut sensing = Sensing::new(ideal).unwrap();
-    let mut erroneous = Sensing::new(errors).unwrap();
-    let period = ideal.simulation.sample_period_s();
-    let steps = ideal.simulation.steps_per_sample();
-    let delay = ideal.simulation.computation_delay_s;
-    let n = (ideal.duration_s / period).round() as u64;
+fn run_closed_loop_measuring(spec: &RunSpec, errors: Option<&RunSpec>) -> f64 {
+    let mut cl = ClosedLoop::new(spec.closed_loop().unwrap()).unwrap();
+    let mut it = integrator_for(spec);
+    let mut sensing = Sensing::new(spec).unwrap();
+    let mut erroneous = errors.map(|e| (Sensing::new(e).unwrap(), e));
+    let period = spec.simulation.sample_period_s();
+    let steps = spec.simulation.steps_per_sample();
+    let delay = spec.simulation.computation_delay_s;
+    let n = (spec.duration_s / period).round() as u64;
     let mut held = [0.0; 2];
     let before = ALLOCS.load(Ordering::Relaxed);
     for k in 0..n {
-        let t = k as f64 / ideal.simulation.control_rate_hz;
-        let meas = sensing.measure(ideal, &it);
-        black_box(erroneous.measure(errors, &it));
-        let u = realize_command(ideal, cl.command(t, &meas));
+        let t = k as f64 / spec.simulation.control_rate_hz;
+        let meas = sensing.measure(spec, &it);
+        if let Some((e, e_spec)) = &mut erroneous {
+            black_box(e.measure(e_spec, &it));
+        }
+        let u = realize_command(spec, cl.command(t, &meas));
         it.advance_steps_switching([held, u], t + delay, t, 1, steps)
             .unwrap();
         held = u;
@@ -257,7 +240,7 @@ fn bench(c: &mut Criterion) {
     let mut best = [f64::INFINITY; 6];
     for _ in 0..ROUNDS {
         best[5] = best[5].min(best_of(1, || {
-            run_closed_loop_measuring(spec, &groups[0].2);
+            run_closed_loop_measuring(spec, Some(&groups[0].2));
         }));
         best[0] = best[0].min(best_of(1, || {
             run_closed_loop(spec);
