@@ -22,6 +22,12 @@
 //! consumer-MEMS paper run 2.4e-3 over the halvings (1.7e-7 over the starts),
 //! tactical 2.5e-4; `uav-camera-gimbal` is chaotic, 4.6 % over the halvings and
 //! 5.8 % over starts 1e-12 rad apart: its verdict is resolved to a few percent.
+//!
+//! A two-mass axis with friction on its motor side is chaotic in the same way
+//! without any quantizer: the motor rings against the shaft and reverses at
+//! every ring. Its default step resolves the ringing
+//! (`SimulationSettings::default_step_s`); the test holds a stiff shaft's run
+//! to the chaotic bound, and shows one step per half sample several times off.
 
 use azel_scenario::{Scenario, builtin};
 
@@ -201,4 +207,74 @@ fn every_other_builtin_within_0_1_percent() {
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// The paper's LuGre or static run, 5 s, with a stiff elevation shaft (835 Hz,
+/// a 2 kg m^2 motor, the sensors on the motor) and the friction on the motor
+/// side.
+fn stiff_two_mass(friction: &str) -> Scenario {
+    let text = builtin("fig10-inertial-lugre").unwrap().text;
+    let text = text
+        .replace("duration_s = 160.0", "duration_s = 5.0")
+        .replace(
+            "friction_model = \"lugre\"",
+            &format!("friction_model = \"{friction}\""),
+        )
+        .replace(
+            "[base_motion]",
+            "[plant.elevation.resonance]\nmotor_inertia_kg_m2 = 2.0\n\
+             stiffness_nm_per_rad = 5.0e7\ndamping_nm_s_per_rad = 200.0\n\
+             encoder = \"motor\"\ntachometer = \"motor\"\n\n[base_motion]",
+        );
+    azel_scenario::load_str(&text, "stiff-two-mass.toml").expect("loads")
+}
+
+/// A two-mass axis with friction on its motor: the motor rings with the
+/// friction events and the run is chaotic (its values move by about 1 % with
+/// the step at any step, and with 1e-12 rad of its start), so it is held to
+/// that: over the default step and two halvings its values spread by at most
+/// twice their spread over five starts 1e-12 rad apart, or 2 %; one step per
+/// half sample (the default before the motor's frequency set it) is 90 % off
+/// under LuGre and 123 % under the static law (measured: step spread 0.86 %
+/// against 0.81 % over starts under LuGre, 4.5 % against 3.7 % under the
+/// static law).
+#[test]
+fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() {
+    for friction in ["lugre", "static"] {
+        let scenario = stiff_two_mass(friction);
+        let h0 = scenario.simulation.step_s;
+        let runs: Vec<_> = (0..3)
+            .map(|k| values_of(&scenario, Some(h0 / f64::from(1 << k))))
+            .collect();
+        let spread = runs
+            .iter()
+            .flat_map(|a| runs.iter().map(move |b| max_rel(a, b)))
+            .fold(0.0, f64::max);
+        let moved: Vec<_> = (0..5)
+            .map(|k| {
+                let mut s = scenario.clone();
+                s.initial.psi_rad += 1e-12 * f64::from(k);
+                s.initial.theta_rad -= 1e-12 * f64::from(k);
+                values_of(&s, None)
+            })
+            .collect();
+        let by_start = moved
+            .iter()
+            .flat_map(|a| moved.iter().map(move |b| max_rel(a, b)))
+            .fold(0.0, f64::max);
+        let old = values_of(&scenario, Some(0.5 / scenario.simulation.control_rate_hz));
+        let old_off = max_rel(&old, &runs[2]);
+        eprintln!(
+            "{friction}: default {h0:.3e} s; spread over two halvings {spread:.2e}, over \
+             1e-12 rad starts {by_start:.2e}; at half the sample {old_off:.2e} off"
+        );
+        assert!(
+            spread <= (2.0 * by_start).max(0.02),
+            "{friction}: {spread:.2e} against {by_start:.2e}"
+        );
+        assert!(
+            old_off > 0.2,
+            "{friction}: the old default is no longer wrong: {old_off:.2e}"
+        );
+    }
 }

@@ -12,12 +12,18 @@
 //! The runs differ in their motion, so the ratio holds the source's own cost and
 //! that of the friction events the motion causes.
 //!
-//! Measured 2026-12-15 (2-core machine, one step per sample, the command change
-//! inside the step): PSD 1.50 x (7,256 friction events against 1,328), CSV
-//! 1.20 x (1,386 events), two-mass 5.2 x (53,784 events at the two-mass default
-//! of two steps per sample: the lightly damped motor side, zeta = 0.01, reverses
-//! under LuGre at every ring of the shaft). The CSV source is within the issue's
-//! 25 %; for the others the event count, not the sources themselves, dominates.
+//! Measured 2026-12-15, session 6 (2-core machine, one step per sample, the
+//! command change inside the step, LuGre reversals from the step's continuous
+//! extension): PSD 1.39 x (7,256 friction events against 1,328), CSV 1.19 x
+//! (1,386 events), two-mass 31.7 x (228,032 events, 3.75 M steps). The
+//! two-mass run takes the step a file with its shaft gets: the friction on the
+//! 2 kg m^2 motor rings against the 835 Hz shaft, so the default step resolves
+//! `w_m = 5,050 rad/s` (`w_m h <= 0.25`, 21 steps per sample). At the step
+//! this bench used before (the sample period, cut at the command change) it
+//! ran at 5.2 x; at half a sample its elevation pointing came out 13 times the
+//! resolved value. The CSV source is within the issue's
+//! 25 %; for the others the event count and the step, not the sources
+//! themselves, dominate.
 //!
 //! Run: `cargo bench -p azel-sim --bench environment`.
 
@@ -83,6 +89,8 @@ fn main() {
         encoder: SensorSide::Motor,
         tachometer: SensorSide::Motor,
     });
+    // The step a file with this shaft would get (the loader's default).
+    two_mass.simulation.step_s = two_mass.simulation.default_step_s(&two_mass.plant);
     let variants: [(&str, &Scenario); 4] = [
         ("ideal", &ideal),
         ("PSD base motion", &psd),

@@ -7,7 +7,7 @@
 
 use azel_control::{PlatformConfig, TravelLimit};
 use azel_plant::check::{MAX_FREQUENCY_HZ, MAX_TIME_S, finite, in_range, magnitude_at_most};
-use azel_plant::{BaseMotion, ParamError, PlatformParams, SensorParams};
+use azel_plant::{BaseMotion, FrictionModel, ParamError, PlatformParams, SensorParams};
 use serde::{Deserialize, Serialize};
 
 /// Everything one simulation needs, resolved (SI units).
@@ -241,6 +241,15 @@ fn default_computation_delay_s() -> f64 {
     DEFAULT_COMPUTATION_DELAY_S
 }
 
+/// The largest `w_m h` of the default step on a two-mass axis with friction on
+/// its motor side ([`SimulationSettings::default_step_s`]). A stiff shaft
+/// (835 Hz, `J_motor = 2 kg m^2`, `w_m` = 5,050 rad/s with LuGre) rings with
+/// the friction events, and its spec values are resolved only to about 1 %
+/// at any step (a chaotic run); at `w_m h = 0.32` they were within that
+/// spread of the finest runs, at 0.63 38 % off, and at one step per half
+/// sample (2.5) several times off (`azel-scenario/tests/step_convergence.rs`).
+pub const TWO_MASS_FRICTION_MAX_W_STEP: f64 = 0.25;
+
 impl SimulationSettings {
     /// The sample period, s.
     pub fn sample_period_s(&self) -> f64 {
@@ -258,7 +267,14 @@ impl SimulationSettings {
     ///   first-order hold, which needs the mode's oscillation resolved (at the
     ///   built-in 123 Hz mode, `w h = 0.39` at 0.5 ms);
     /// - `sqrt(k / J_min) T / n <= END_STOP_MAX_W_STEP` for each end stop
-    ///   (the bound the validation enforces, `J_min` the axis's least inertia).
+    ///   (the bound the validation enforces, `J_min` the axis's least inertia);
+    /// - `w_m T / n <= TWO_MASS_FRICTION_MAX_W_STEP` for a two-mass axis whose
+    ///   motor side carries friction, `w_m = sqrt((k + sigma_0) / J_motor)` the
+    ///   motor's frequency against the shaft (`k`) and, under LuGre, the
+    ///   bristles (`sigma_0`). The shaft is exact in the integrator, but the
+    ///   friction is explicit and rings with the motor at `w_m`: at one step
+    ///   per half sample a stiff shaft's run came out several times off
+    ///   ([`TWO_MASS_FRICTION_MAX_W_STEP`]).
     ///
     /// `T` itself (`n = 1`) when the control rate is not a positive number (the
     /// validation then reports the rate).
@@ -277,6 +293,19 @@ impl SimulationSettings {
         let i = &plant.inertia;
         let j_min = [i.izz1_kg_m2 + i.ixx2_kg_m2.min(i.izz2_kg_m2), i.iyy2_kg_m2];
         for (a, j) in axes.iter().zip(j_min) {
+            if let Some(r) = &a.resonance
+                && plant.friction_model != FrictionModel::None
+            {
+                let bristles = if plant.friction_model == FrictionModel::Lugre {
+                    a.friction.lugre.sigma0_nm_per_rad
+                } else {
+                    0.0
+                };
+                let w = ((r.stiffness_nm_per_rad + bristles) / r.motor_inertia_kg_m2).sqrt();
+                if w.is_finite() {
+                    n = n.max((w * period / TWO_MASS_FRICTION_MAX_W_STEP).ceil());
+                }
+            }
             if let Some(e) = &a.disturbance.end_stops {
                 let w = (e.stiffness_nm_per_rad / j).sqrt();
                 if w.is_finite() {
