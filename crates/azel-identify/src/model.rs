@@ -61,6 +61,7 @@ pub(crate) fn simulate_rate(
     let model = PlantModel {
         params: *plant,
         base: BaseMotion::None.into(),
+        stops: None,
     };
     let mut sim = Integrator::new(model, y0, GyroParams::default(), step, MAX_RATE_RAD_S);
     out[0] = start.rate_rad_s;

@@ -294,18 +294,62 @@ pub struct EndStops {
     pub damping_nm_s_per_rad: f64,
 }
 
+/// Which end stop an axis is in contact with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StopContact {
+    /// Inside the travel: no contact torque.
+    #[default]
+    Free,
+    /// Past the upper stop.
+    Upper,
+    /// Past the lower stop.
+    Lower,
+}
+
 impl EndStops {
+    /// The contact at angle `q`: past a stop or free.
+    #[inline]
+    pub fn contact_at(&self, q_rad: f64) -> StopContact {
+        if q_rad > self.upper_rad {
+            StopContact::Upper
+        } else if q_rad < self.lower_rad {
+            StopContact::Lower
+        } else {
+            StopContact::Free
+        }
+    }
+
     /// The contact torque at angle `q` and rate `v`, N m (0 inside the travel).
     #[inline]
     pub fn torque_nm(&self, q_rad: f64, v_rad_s: f64) -> f64 {
-        let penetration = if q_rad > self.upper_rad {
-            q_rad - self.upper_rad
-        } else if q_rad < self.lower_rad {
-            q_rad - self.lower_rad
-        } else {
-            return 0.0;
+        self.torque_in(self.contact_at(q_rad), q_rad, v_rad_s)
+    }
+
+    /// The contact torque with the contact `contact` held whatever the angle,
+    /// N m: `-k (q - q_end) - c q_dot` in contact, 0 free. Equal to
+    /// [`EndStops::torque_nm`] where `contact` is [`EndStops::contact_at`]`(q)`;
+    /// elsewhere the continuation an integrator uses up to the located onset or
+    /// end of a contact (the torque jumps there by `c q_dot`).
+    #[inline]
+    pub fn torque_in(&self, contact: StopContact, q_rad: f64, v_rad_s: f64) -> f64 {
+        let end = match contact {
+            StopContact::Free => return 0.0,
+            StopContact::Upper => self.upper_rad,
+            StopContact::Lower => self.lower_rad,
         };
-        -self.stiffness_nm_per_rad * penetration - self.damping_nm_s_per_rad * v_rad_s
+        -self.stiffness_nm_per_rad * (q_rad - end) - self.damping_nm_s_per_rad * v_rad_s
+    }
+
+    /// The event function of the contact `contact` at angle `q`: non-negative
+    /// while it holds (inside the travel when free, past the stop in contact),
+    /// negative once the axis has crossed into the next one, rad.
+    #[inline]
+    pub fn contact_margin_rad(&self, contact: StopContact, q_rad: f64) -> f64 {
+        match contact {
+            StopContact::Free => (self.upper_rad - q_rad).min(q_rad - self.lower_rad),
+            StopContact::Upper => q_rad - self.upper_rad,
+            StopContact::Lower => self.lower_rad - q_rad,
+        }
     }
 }
 
@@ -490,6 +534,18 @@ pub fn torques_nm(
     v_rad_s: [f64; 2],
     base: &BaseState,
 ) -> [f64; 2] {
+    torques_in_contact_nm(axes, q_rad, v_rad_s, base, None)
+}
+
+/// As [`torques_nm`], the end stops' contacts given (`None`: from the angles).
+#[inline]
+pub fn torques_in_contact_nm(
+    axes: [&AxisDisturbance; 2],
+    q_rad: [f64; 2],
+    v_rad_s: [f64; 2],
+    base: &BaseState,
+    contact: Option<[StopContact; 2]>,
+) -> [f64; 2] {
     let mut tau = [0.0; 2];
     let needs_force = axes.iter().any(|a| a.imbalance.is_some());
     let forces = if needs_force {
@@ -522,7 +578,8 @@ pub fn torques_nm(
                 + c.damping_nm_s_per_rad * v_rad_s[i];
         }
         if let Some(e) = &d.end_stops {
-            tau[i] += e.torque_nm(q_rad[i], v_rad_s[i]);
+            let c = contact.map_or_else(|| e.contact_at(q_rad[i]), |c| c[i]);
+            tau[i] += e.torque_in(c, q_rad[i], v_rad_s[i]);
         }
         if let Some(t) = &d.torque {
             let w = core::f64::consts::TAU * t.frequency_hz;

@@ -23,6 +23,14 @@
 //! LuGre axis changes side of `g`. The breakaway torque thus holds an axis exactly,
 //! and events do not cost the method its order.
 //!
+//! **End stops.** A contact's torque `-k (q - q_end) - c q_dot` starts and ends
+//! with a jump of `c q_dot`. The contact is a mode too (`PlantModel::stops`):
+//! its torque is held over the step as the mode says, and the onset (the axis
+//! past a stop) and the end (back inside) are located by the same regula falsi
+//! to 1e-12 s, so a bounce keeps the method's order (`tests/disturbance.rs`:
+//! the restitution at order 3.9, 6e-5 off its closed form at 0.5 ms, where the
+//! unlocated onset left 1.7 %).
+//!
 //! **LuGre reversals.** Up to a located reversal the right-hand side stays on
 //! the branch of the last one (`|v|` taken as `direction v`,
 //! `azel_plant::friction::lugre::terms_on`), so a trial step that crosses
@@ -108,6 +116,7 @@
 //! Accuracy and cost are measured in `tests/convergence.rs` and `benches/`.
 
 use azel_plant::actuator::CurrentLoop;
+use azel_plant::disturbance::StopContact;
 use azel_plant::friction::stribeck;
 use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
@@ -152,6 +161,8 @@ enum Event {
     Reversal,
     /// A stuck axis's net torque exceeded its breakaway torque.
     Breakaway,
+    /// An axis reached an end stop or left it.
+    Stop,
 }
 
 /// The plant's continuous state, its friction modes, the gyros, and the clock.
@@ -328,6 +339,21 @@ impl Integrator {
             }
         });
         let current = [0, 1].map(|i| CurrentLoop::new(&model.params.axes()[i].actuator));
+        let mut model = model;
+        if model
+            .params
+            .axes()
+            .iter()
+            .any(|a| a.disturbance.end_stops.is_some())
+        {
+            let axes = model.params.axes();
+            model.stops = Some([0, 1].map(|i| {
+                axes[i]
+                    .disturbance
+                    .end_stops
+                    .map_or(StopContact::Free, |e| e.contact_at(y0[Q + i]))
+            }));
+        }
         let params = model.params;
         Integrator {
             has_resonance: model.resonance(0).is_some() || model.resonance(1).is_some(),
@@ -1027,6 +1053,24 @@ impl Integrator {
         }
     }
 
+    /// The end-stop event function of `axis` at `y`: the margin of its contact
+    /// (`EndStops::contact_margin_rad`), `None` without end stops.
+    #[inline]
+    fn stop_event_value(&self, axis: usize, y: &[f64; N]) -> Option<f64> {
+        let e = self.model.params.axes()[axis].disturbance.end_stops?;
+        let contact = self.model.stops?[axis];
+        Some(e.contact_margin_rad(contact, y[Q + axis]))
+    }
+
+    /// The event function of `kind` for `axis` at `y` at time `t`.
+    #[inline]
+    fn event_g(&self, axis: usize, kind: Event, y: &[f64; N], t: f64) -> f64 {
+        if kind == Event::Stop {
+            return self.stop_event_value(axis, y).unwrap_or(0.0);
+        }
+        self.event_value(axis, y, t).map_or(0.0, |(_, g)| g)
+    }
+
     /// Finds the earliest event within a trial step of length `s` ending in `y1`:
     /// the axis, the kind, the located step length and the state just past the event.
     fn earliest_event(
@@ -1040,16 +1084,17 @@ impl Integrator {
         // first axis's trial steps replace `self.dense`).
         let dense = self.dense;
         for axis in 0..2 {
-            let Some((kind, g1)) = self.event_value(axis, y1, self.t + s) else {
-                continue;
-            };
-            if g1 >= 0.0 {
-                continue;
-            }
-            self.dense = dense;
-            let (s_hit, y_hit) = self.locate(axis, kind, s, g1, (*y1, mid));
-            if best.as_ref().is_none_or(|b| s_hit < b.2) {
-                best = Some((axis, kind, s_hit, y_hit));
+            let friction = self.event_value(axis, y1, self.t + s);
+            let stop = self.stop_event_value(axis, y1).map(|g| (Event::Stop, g));
+            for (kind, g1) in [friction, stop].into_iter().flatten() {
+                if g1 >= 0.0 {
+                    continue;
+                }
+                self.dense = dense;
+                let (s_hit, y_hit) = self.locate(axis, kind, s, g1, (*y1, mid));
+                if best.as_ref().is_none_or(|b| s_hit < b.2) {
+                    best = Some((axis, kind, s_hit, y_hit));
+                }
             }
         }
         if best.is_some() {
@@ -1218,9 +1263,7 @@ impl Integrator {
         g_end: f64,
         y_end: Trial,
     ) -> (f64, Trial) {
-        let g0 = self
-            .event_value(axis, &self.y, self.t)
-            .map_or(0.0, |(_, g)| g.max(0.0));
+        let g0 = self.event_g(axis, kind, &self.y, self.t).max(0.0);
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
         if kind == Event::Reversal
@@ -1243,9 +1286,7 @@ impl Integrator {
                     break;
                 }
                 let y_m = self.trial_step(probe);
-                let g_m = self
-                    .event_value(axis, &y_m.0, self.t + probe)
-                    .map_or(0.0, |(_, g)| g);
+                let g_m = self.event_g(axis, kind, &y_m.0, self.t + probe);
                 if g_m < 0.0 {
                     (hi, g_hi, y_hi) = (probe, g_m, y_m);
                     if g_m / dg <= eps {
@@ -1281,9 +1322,7 @@ impl Integrator {
                 0.5 * (lo + hi)
             };
             let y_m = self.trial_step(m);
-            let g_m = self
-                .event_value(axis, &y_m.0, self.t + m)
-                .map_or(0.0, |(_, g)| g);
+            let g_m = self.event_g(axis, kind, &y_m.0, self.t + m);
             if g_m < 0.0 {
                 hi = m;
                 g_hi = g_m;
@@ -1309,6 +1348,14 @@ impl Integrator {
         let model = self.model.params.friction_model;
         let drive = self.torque_at(self.t);
         match (kind, model) {
+            (Event::Stop, _) => {
+                if let (Some(e), Some(stops)) = (
+                    self.model.params.axes()[axis].disturbance.end_stops,
+                    self.model.stops.as_mut(),
+                ) {
+                    stops[axis] = e.contact_at(self.y[Q + axis]);
+                }
+            }
             (Event::Reversal, FrictionModel::Static) => self.arrive_at_rest(axis, drive),
             (Event::Reversal, _) => {
                 let d = self.modes[axis].direction();
@@ -1345,6 +1392,13 @@ impl Integrator {
             {
                 self.stats.events += 1;
                 self.apply_event(axis, kind);
+            }
+            if self
+                .stop_event_value(axis, &self.y)
+                .is_some_and(|g| g < 0.0)
+            {
+                self.stats.events += 1;
+                self.apply_event(axis, Event::Stop);
             }
         }
     }

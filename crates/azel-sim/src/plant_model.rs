@@ -17,7 +17,7 @@
 //! A rigid axis computes exactly what it did before the two-mass model existed
 //! (the same operations in the same order: bit-identical, `tests/resonance.rs`).
 
-use azel_plant::disturbance;
+use azel_plant::disturbance::{self, StopContact};
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
 use azel_plant::{BaseState, BaseTrajectory, FrictionModel, PlatformParams, Resonance, SensorSide};
@@ -200,6 +200,9 @@ pub struct PlantModel {
     pub params: PlatformParams,
     /// The vehicle's motion, ready to evaluate (PSD motion generated, logs read).
     pub base: BaseTrajectory,
+    /// The end stops' contacts as the integrator has located them, held over
+    /// its steps like the friction modes (`None`: read from the angles).
+    pub stops: Option<[StopContact; 2]>,
 }
 
 impl PlantModel {
@@ -308,7 +311,7 @@ impl PlantModel {
         if d[0].is_none() && d[1].is_none() {
             return [0.0; 2];
         }
-        disturbance::torques_nm(d, [y[Q], y[Q + 1]], [y[V], y[V + 1]], base)
+        disturbance::torques_in_contact_nm(d, [y[Q], y[Q + 1]], [y[V], y[V + 1]], base, self.stops)
     }
 
     /// The torque on the load of each axis given the motor torques `drive` (with

@@ -109,6 +109,7 @@ pub fn integrator_for(spec: &RunSpec) -> Integrator {
         base: spec
             .base_motion
             .trajectory(azel_plant::NoiseSeed(spec.simulation.seed), spec.duration_s),
+        stops: None,
     };
     let y0 = model.initial_state(
         [i.psi_rad, i.theta_rad],

@@ -240,27 +240,27 @@ fn end_stop_contact_matches_the_damped_half_oscillation() {
     for h in [5e-4, 2.5e-4, 1.25e-4, 6.25e-5] {
         let (e, d) = bounce(h, k, c, v0);
         eprintln!(
-            "h = {h:e} s: restitution {e:.5} (closed form {e_want:.5}), penetration {d:.4e} rad ({d_want:.4e})"
+            "h = {h:e} s: restitution {e:.9} (closed form {e_want:.9}), penetration {d:.4e} rad ({d_want:.4e})"
         );
         errors.push(((e - e_want) / e_want, (d - d_want) / d_want));
     }
-    // The contact's onset is not located by the integrator (a kink in the torque
-    // inside a step), so the error does not fall smoothly with the step: measured
-    // -1.7 % (restitution) and -2.2 % (penetration, sampled at the steps) at the
-    // default 0.5 ms, below 0.6 % at 62.5 µs.
+    // The contact's onset and end are located events (the contact torque jumps
+    // there by `c q_dot`), so the restitution converges at the method's order:
+    // measured 6.1e-5, 4.3e-6, 2.9e-7, 1.9e-8 relative (order 3.9). The
+    // penetration is the deepest angle at the step ends, a sampling of the
+    // smooth maximum (0.5 % short at 0.5 ms).
     assert!(
-        errors[0].0.abs() < 0.025,
-        "restitution error {:?}",
+        errors[0].0.abs() < 1e-4,
+        "restitution error at the default step {:?}",
         errors[0]
     );
+    for w in errors.windows(2) {
+        let order = (w[0].0 / w[1].0).abs().log2();
+        assert!(order > 3.5, "restitution order {order:.2}: {errors:?}");
+    }
     assert!(
-        errors[0].1.abs() < 0.03,
-        "penetration error {:?}",
-        errors[0]
-    );
-    assert!(
-        errors[3].0.abs() < 0.01 && errors[3].1.abs() < 0.01,
-        "fine step: {errors:?}"
+        errors[0].1.abs() < 0.01 && errors[3].1.abs() < 1e-3,
+        "penetration errors {errors:?}"
     );
 }
 

@@ -24,6 +24,7 @@ pub fn integrator_with(
         PlantModel {
             params,
             base: base.into(),
+            stops: None,
         },
         y0,
         GyroParams::default(),
