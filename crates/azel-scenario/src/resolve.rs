@@ -119,6 +119,26 @@ pub const OUTSIDE: &str = "outside-stable-region";
 /// `d + 3 s` (the nominal computation delay plus the jitter's bound) is unstable
 /// or its sampled phase margin falls below its target.
 pub const JITTER_MARGIN: &str = "jitter-margin-below-target";
+/// Warning code: the scenario names a plant step coarser than the one its
+/// plant gets by default (`SimulationSettings::default_step_s`: a two-mass
+/// axis, friction on a two-mass motor), so its verdicts are not resolved.
+pub const COARSE_STEP: &str = "step-coarser-than-resolved";
+
+/// The [`COARSE_STEP`] warning of `scenario`, if its step is coarser than its
+/// plant's default.
+fn coarse_step(scenario: &Scenario) -> Option<Warning> {
+    let sim = &scenario.simulation;
+    let resolved = sim.default_step_s(&scenario.plant);
+    (sim.step_s > resolved * (1.0 + 1e-9)).then(|| Warning {
+        code: COARSE_STEP.into(),
+        message: format!(
+            "simulation.step_s = {} s is coarser than the {resolved:.4e} s the plant needs \
+             to be resolved (a two-mass axis, and its motor's ringing where friction acts \
+             on it): the run's verdicts can be far off; leave step_s out for the resolved step",
+            sim.step_s
+        ),
+    })
+}
 
 /// Resolves a validated scenario: designs when asked to (see the module doc).
 ///
@@ -166,7 +186,7 @@ pub fn resolve_with_design(
             spec: base(Commands::OpenLoop(ol)),
             design: None,
             analysis: None,
-            warnings: Vec::new(),
+            warnings: coarse_step(scenario).into_iter().collect(),
         });
     };
     let design = match (control.design, design) {
@@ -213,6 +233,8 @@ pub fn resolve_with_design(
         segments: named_segments(&control.segments),
         travel: control.travel.to_limits(),
     })));
+    let mut warnings = warnings;
+    warnings.extend(coarse_step(scenario));
     Ok(Resolved {
         scenario: scenario.clone(),
         spec,

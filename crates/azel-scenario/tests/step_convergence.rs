@@ -262,6 +262,20 @@ fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() 
             .iter()
             .flat_map(|a| moved.iter().map(move |b| max_rel(a, b)))
             .fold(0.0, f64::max);
+        // Naming the old step says so before the run; the default does not.
+        let mut coarse = scenario.clone();
+        coarse.simulation.step_s = 0.5 / scenario.simulation.control_rate_hz;
+        let code = |s: &Scenario| {
+            azel_scenario::resolve(s)
+                .expect("resolves")
+                .warnings
+                .iter()
+                .any(|w| w.code == azel_scenario::resolve::COARSE_STEP)
+        };
+        assert!(
+            code(&coarse) && !code(&scenario),
+            "{friction}: the coarse-step warning"
+        );
         let old = values_of(&scenario, Some(0.5 / scenario.simulation.control_rate_hz));
         let old_off = max_rel(&old, &runs[2]);
         eprintln!(
