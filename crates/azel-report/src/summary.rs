@@ -7,8 +7,13 @@ use crate::sc::Summary;
 /// What ran, the metrics per axis (names carry their units), the spec table.
 pub fn render_summary(s: &Summary) -> String {
     let mut out = format!(
-        "{}: {} s simulated ({} friction, {} Hz control, step {} s) in {:.3} s wall time\n",
-        s.scenario, s.duration_s, s.friction_model, s.control_rate_hz, s.step_s, s.wall_time_s
+        "{}: {} s simulated ({} friction, {} Hz control, step {}) in {:.3} s wall time\n",
+        s.scenario,
+        s.duration_s,
+        s.friction_model,
+        s.control_rate_hz,
+        crate::units::eng(s.step_s, "s"),
+        s.wall_time_s
     );
     let axes: Vec<&String> = s.metrics.keys().collect();
     let mut names: Vec<&String> = s.metrics.values().flat_map(|m| m.keys()).collect();

@@ -31,7 +31,8 @@
 //! reads `k T`, its integrators and differences use `T`. The trace and the
 //! metrics record the state at the true instant `t_k`. Since `3 s <= T/2` and
 //! `d <= T`, the instants stay in order and at most one command is pending at a
-//! read; the engine cuts the integration exactly at every `t_k` and `t_k + d`
+//! read; the engine's steps end exactly at every `t_k` and take the change at
+//! `t_k + d` exactly inside a step
 //! (the design's models keep the nominal timing: jitter is random; the design
 //! reports the phase margin also at the worst-case delay `d + 3 s`). With `s = 0`
 //! nothing is drawn and the run is bit-identical to the unjittered loop.
@@ -41,10 +42,13 @@
 //! drive torque's exact moments over the step set its stage torques
 //! (`Integrator::advance_steps_switching`; a two-mass axis cuts the step there
 //! instead); so the default one step per sample (`h = T`) costs one step per
-//! sample, not two. A jittered instant `t_k` falls anywhere: the step containing
-//! it is cut there into two partial steps, integrated like any step (a located
-//! stick/slip event cuts steps the same way). Nothing in the loop allocates or
-//! does I/O: the trace is preallocated.
+//! sample, not two. With jitter the steps run from reading to reading instead:
+//! the span `t_{k+1} - t_k = T + delta_{k+1} - delta_k` is divided into the
+//! nearest whole number of equal steps of about `h` (one at the default), so a
+//! jittered instant costs no extra step (cutting the grid step that held it
+//! took two per sample). A command that takes effect after the next reading
+//! (`d` near `T`) ends a span there. Nothing in the loop allocates or does
+//! I/O: the trace is preallocated.
 
 use std::time::Instant;
 
@@ -364,8 +368,11 @@ pub fn simulate_observed(
     })
 }
 
-/// The plant's step grid `k T + j h` (`j = 1..=steps`), along which the jittered
-/// loop integrates between its instants.
+/// The plant's steps of the jittered loop: between two of its instants (the
+/// readings, a command's late change) the span is divided into equal steps of
+/// about `h`, the nearest whole number of them (module docs); between two
+/// instants on the step grid `k T + j h` (jitter vanishing in rounding), the
+/// grid's own steps, so that such a run is the unjittered one bit for bit.
 #[derive(Debug, Clone, Copy)]
 struct StepGrid {
     rate_hz: f64,
@@ -379,9 +386,36 @@ impl StepGrid {
     const TOL_S: f64 = 1e-12;
 
     /// Integrates from the integrator's time to `t_end` with its held command
-    /// and any scheduled change: whole grid steps, the one containing `t_end`
-    /// cut there.
+    /// and any scheduled change (taken inside the step that contains it).
     fn advance_to(&self, it: &mut Integrator, t_end: f64) -> Result<(), SimError> {
+        let t = it.time_s();
+        // Within the tolerance the clock stays where it is.
+        if t_end - t <= Self::TOL_S {
+            return Ok(());
+        }
+        if self.on_grid(t) && self.on_grid(t_end) {
+            return self.advance_on_grid(it, t_end);
+        }
+        let span = t_end - t;
+        let n = (span / self.step_s).round().max(1.0);
+        let mut i = 1.0;
+        while i < n {
+            it.advance_step_to(t + span * i / n)?;
+            i += 1.0;
+        }
+        it.advance_step_to(t_end)
+    }
+
+    /// Whether `t` is an instant of the step grid, to the tolerance.
+    fn on_grid(&self, t: f64) -> bool {
+        let t_k = (t * self.rate_hz).floor() / self.rate_hz;
+        let j = ((t - t_k) / self.step_s).round();
+        (t - (t_k + j * self.step_s)).abs() <= Self::TOL_S
+            || (t - (t_k + 1.0 / self.rate_hz)).abs() <= Self::TOL_S
+    }
+
+    /// [`StepGrid::advance_to`] between grid instants: whole grid steps.
+    fn advance_on_grid(&self, it: &mut Integrator, t_end: f64) -> Result<(), SimError> {
         loop {
             let t = it.time_s();
             // Within the tolerance the clock stays where the grid put it.

@@ -749,7 +749,7 @@ fn impossible_timing_exits_2_naming_the_field_and_range() {
     );
     d.azel(&["run", "any.toml"])
         .code(0)
-        .stdout_has("300 Hz control, step 0.0033333333333333335 s");
+        .stdout_has("300 Hz control, step 3.333 ms)");
     d.write(
         "old.toml",
         "name = \"old\"\nduration_s = 1.0\n[control]\ndesign = \"paper\"\n[control.targets]\nsample_time_s = 1e-3\n",
