@@ -71,6 +71,33 @@ fn max_rel(a: &[(String, String, f64)], b: &[(String, String, f64)]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The largest relative difference between any two of `runs`.
+fn spread(runs: &[Vec<(String, String, f64)>]) -> f64 {
+    runs.iter()
+        .flat_map(|a| runs.iter().map(move |b| max_rel(a, b)))
+        .fold(0.0, f64::max)
+}
+
+/// A run's step dependence and its own sensitivity: the spread of its spec
+/// values over the default step and `halvings` halvings of it, and over five
+/// starts 1e-12 rad apart at the default step; and the finest run's values.
+fn spreads(scenario: &Scenario, halvings: u32) -> (f64, f64, Vec<(String, String, f64)>) {
+    let h0 = scenario.simulation.step_s;
+    let steps: Vec<_> = (0..=halvings)
+        .map(|k| values_of(scenario, Some(h0 / f64::from(1u32 << k))))
+        .collect();
+    let moved: Vec<_> = (0..5)
+        .map(|k| {
+            let mut s = scenario.clone();
+            s.initial.psi_rad += 1e-12 * f64::from(k);
+            s.initial.theta_rad -= 1e-12 * f64::from(k);
+            values_of(&s, None)
+        })
+        .collect();
+    let finest = steps.last().cloned().unwrap_or_default();
+    (spread(&steps), spread(&moved), finest)
+}
+
 /// Halves the step until converged; returns the default run's largest relative
 /// distance to the converged values.
 fn study(name: &str) -> f64 {
@@ -177,24 +204,7 @@ fn every_other_builtin_within_0_1_percent() {
             failures.push(format!("{name}: {off:.2e}"));
         }
         if quantized {
-            let spread = |runs: &[Vec<(String, String, f64)>]| {
-                runs.iter()
-                    .flat_map(|a| runs.iter().map(move |b| max_rel(a, b)))
-                    .fold(0.0, f64::max)
-            };
-            let h0 = scenario.simulation.step_s;
-            let steps: Vec<_> = (0..5)
-                .map(|k| values_of(&scenario, Some(h0 / f64::from(1 << k))))
-                .collect();
-            let moved: Vec<_> = (0..5)
-                .map(|k| {
-                    let mut s = scenario.clone();
-                    s.initial.psi_rad += 1e-12 * f64::from(k);
-                    s.initial.theta_rad -= 1e-12 * f64::from(k);
-                    values_of(&s, None)
-                })
-                .collect();
-            let (by_step, by_start) = (spread(&steps), spread(&moved));
+            let (by_step, by_start, _) = spreads(&scenario, 4);
             eprintln!(
                 "{name} (quantized): spread over four halvings {by_step:.2e}, over \
                  1e-12 rad starts {by_start:.2e}"
@@ -243,25 +253,7 @@ fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() 
     for friction in ["lugre", "static"] {
         let scenario = stiff_two_mass(friction);
         let h0 = scenario.simulation.step_s;
-        let runs: Vec<_> = (0..3)
-            .map(|k| values_of(&scenario, Some(h0 / f64::from(1 << k))))
-            .collect();
-        let spread = runs
-            .iter()
-            .flat_map(|a| runs.iter().map(move |b| max_rel(a, b)))
-            .fold(0.0, f64::max);
-        let moved: Vec<_> = (0..5)
-            .map(|k| {
-                let mut s = scenario.clone();
-                s.initial.psi_rad += 1e-12 * f64::from(k);
-                s.initial.theta_rad -= 1e-12 * f64::from(k);
-                values_of(&s, None)
-            })
-            .collect();
-        let by_start = moved
-            .iter()
-            .flat_map(|a| moved.iter().map(move |b| max_rel(a, b)))
-            .fold(0.0, f64::max);
+        let (spread, by_start, finest) = spreads(&scenario, 2);
         // Naming the old step says so before the run; the default does not.
         let mut coarse = scenario.clone();
         coarse.simulation.step_s = 0.5 / scenario.simulation.control_rate_hz;
@@ -277,7 +269,7 @@ fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() 
             "{friction}: the coarse-step warning"
         );
         let old = values_of(&scenario, Some(0.5 / scenario.simulation.control_rate_hz));
-        let old_off = max_rel(&old, &runs[2]);
+        let old_off = max_rel(&old, &finest);
         eprintln!(
             "{friction}: default {h0:.3e} s; spread over two halvings {spread:.2e}, over \
              1e-12 rad starts {by_start:.2e}; at half the sample {old_off:.2e} off"
