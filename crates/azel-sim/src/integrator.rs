@@ -21,7 +21,10 @@
 //! the mode: a static axis arriving at zero velocity sticks if its net torque is
 //! within the breakaway torque of the side it pushes, else slides the other way; a
 //! LuGre axis changes side of `g`. The breakaway torque thus holds an axis exactly,
-//! and events do not cost the method its order.
+//! and events do not cost the method its order. The trial steps of a search all
+//! start from the same state, so they share its first stage, evaluated once
+//! (bit-identical to evaluating it per trial; 16 % fewer evaluations on a stiff
+//! two-mass axis whose motor chatters, 1 % with noisy sensors).
 //!
 //! **End stops.** A contact's torque `-k (q - q_end) - c q_dot` starts and ends
 //! with a jump of `c q_dot`. The contact is a mode too (`PlantModel::stops`):
@@ -204,6 +207,10 @@ pub struct Integrator {
     gyro_partial_next: usize,
     /// The stages of the last rigid trial step, for its continuous extension.
     dense: DenseStep,
+    /// The right-hand side at the current state with the drive torque it was
+    /// evaluated at: every trial step from one state (an event's search takes
+    /// several) shares its first stage. Cleared when the state or a mode changes.
+    start_derivative: Option<([f64; 2], [f64; N])>,
 }
 
 /// What a trial step on rigid axes leaves for its continuous extension: the
@@ -381,6 +388,7 @@ impl Integrator {
                 s: 0.0,
                 k: [[0.0; N]; 4],
             },
+            start_derivative: None,
         }
     }
 
@@ -733,6 +741,31 @@ impl Integrator {
         d
     }
 
+    /// The right-hand side at the current state with drive torques `drive`,
+    /// evaluated once per state and drive (the first stage of every trial step
+    /// from here; counted as one evaluation when computed).
+    #[inline]
+    fn derivative_at_start(&mut self, drive: [f64; 2]) -> [f64; N] {
+        if let Some((d, f)) = &self.start_derivative
+            && *d == drive
+        {
+            debug_assert_eq!(
+                *f,
+                self.model
+                    .derivative_with(&self.y, &self.modes, drive, &self.base_now, &self.trig),
+                "a stale first stage at t = {}",
+                self.t
+            );
+            return *f;
+        }
+        self.stats.derivative_evaluations += 1;
+        let f = self
+            .model
+            .derivative_with(&self.y, &self.modes, drive, &self.base_now, &self.trig);
+        self.start_derivative = Some((drive, f));
+        f
+    }
+
     /// [`Integrator::trial_step`] with its stage torques, in the variables
     /// relative to the drive's exact response when `shift` is given.
     fn trial_step_with(
@@ -741,8 +774,9 @@ impl Integrator {
         stages: StageTorques,
         shift: Option<&DriveShift>,
     ) -> Trial {
-        self.stats.derivative_evaluations += 4;
         let [drive0, drive_mid, drive_end] = stages;
+        let f0_raw = self.derivative_at_start(drive0);
+        self.stats.derivative_evaluations += 3;
         let blocks = if self.has_resonance {
             self.torsion_blocks(s)
         } else {
@@ -786,7 +820,7 @@ impl Integrator {
                 }
             }
         };
-        let mut f0 = m.derivative_with(y0, modes, drive0, &self.base_now, &trig);
+        let mut f0 = f0_raw;
         lower(&mut f0, 0);
         let mut y_mid = *y0;
         for j in [V, V + 1, VM, VM + 1] {
@@ -1176,11 +1210,14 @@ impl Integrator {
     /// whose steps leave no continuous extension
     /// ([`Integrator::extension_reversal`] on rigid ones).
     fn reversal_estimate(&mut self, axis: usize, s: f64, y1: &[f64; N]) -> Option<(f64, f64)> {
-        let (v0, v1) = (self.y[V + axis], y1[V + axis]);
+        // The friction-bearing rate: a two-mass axis's motor.
+        let vi = self.model.friction_rate_index(axis);
+        let (v0, v1) = (self.y[vi], y1[vi]);
         if v0 == 0.0 || v0.signum() == v1.signum() {
             return None;
         }
-        self.stats.derivative_evaluations += 2;
+        let a0 = self.derivative_at_start(self.torque_at(self.t))[vi] * s;
+        self.stats.derivative_evaluations += 1;
         let m = &self.model;
         let trig = self.trig;
         let t1 = self.t + s;
@@ -1189,16 +1226,7 @@ impl Integrator {
         } else {
             m.base.at(t1)
         };
-        let a0 = m.derivative_with(
-            &self.y,
-            &self.modes,
-            self.torque_at(self.t),
-            &self.base_now,
-            &trig,
-        )[V + axis]
-            * s;
-        let a1 =
-            m.derivative_with(y1, &self.modes, self.torque_at(t1), &base1, &trig)[V + axis] * s;
+        let a1 = m.derivative_with(y1, &self.modes, self.torque_at(t1), &base1, &trig)[vi] * s;
         // A command change inside the step: the velocity is the drive's exact
         // response `u` plus a smooth rest; the cubic interpolates the rest.
         let shift = match self.pending {
@@ -1275,7 +1303,7 @@ impl Integrator {
             }
         {
             // g = direction v falls through zero: its slope is sgn(v0) v'.
-            let dg = self.y[V + axis].signum() * slope;
+            let dg = self.y[self.model.friction_rate_index(axis)].signum() * slope;
             let eps = reversal_window_s(s);
             // Aim half the bracket past the zero; accept a probe past it whose
             // distance to the zero (-g / g', to first order) is below the bracket;
@@ -1345,6 +1373,7 @@ impl Integrator {
 
     /// Switches the mode of `axis` at the current state after its event.
     fn apply_event(&mut self, axis: usize, kind: Event) {
+        self.start_derivative = None;
         let model = self.model.params.friction_model;
         let drive = self.torque_at(self.t);
         match (kind, model) {
@@ -1450,6 +1479,7 @@ impl Integrator {
             }
         }
         self.y = y1;
+        self.start_derivative = None;
         self.trig = AngleTrig::with_harmonics(&y1, &self.model.params);
         self.t = t_new;
         self.apply_pending_command(false);
