@@ -687,6 +687,48 @@ pub fn write_fig6_maps(
     Ok(written)
 }
 
+/// A Fig. 6 map and its SVG document, drawn in memory ([`render_fig6_svgs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig6Svg {
+    /// The map.
+    pub map: Fig6HeatMap,
+    /// Its SVG document, as [`write_fig6_maps`] would write it.
+    pub svg: String,
+}
+
+/// Draws each map's SVG document in memory: `azel run` draws them while the
+/// simulation runs and writes them ([`write_fig6_svgs`]) once it succeeded.
+///
+/// # Errors
+/// [`ReportError::Plot`] if a map cannot be drawn (naming its file name).
+pub fn render_fig6_svgs(maps: Vec<Fig6HeatMap>) -> Result<Vec<Fig6Svg>, ReportError> {
+    maps.into_iter()
+        .map(|m| {
+            let svg = m.map.render_svg(Path::new(&m.file_name("svg")))?;
+            Ok(Fig6Svg { map: m, svg })
+        })
+        .collect()
+}
+
+/// Writes maps drawn by [`render_fig6_svgs`] as `dir/fig6-map-*.svg`
+/// (the files [`write_fig6_maps`] writes).
+///
+/// # Errors
+/// [`ReportError::Io`] if a file cannot be written.
+pub fn write_fig6_svgs(maps: &[Fig6Svg], dir: &Path) -> Result<Vec<Fig6Map>, ReportError> {
+    maps.iter()
+        .map(|m| {
+            let path = dir.join(m.map.file_name("svg"));
+            std::fs::write(&path, &m.svg).map_err(ReportError::io(&path, "cannot write"))?;
+            Ok(Fig6Map {
+                axis: m.map.axis.clone(),
+                path: path.display().to_string(),
+                sampled: m.map.sampled,
+            })
+        })
+        .collect()
+}
+
 /// The (14) loop behind `l` (`outer_eq14_model` or `friction_comp`) of axis `a`.
 fn eq14_loop_of(
     a: &AxisReport,

@@ -18,7 +18,9 @@ use maud::{Markup, html};
 
 use super::{figure, num, spec_table, write};
 use crate::ReportError;
-use crate::design::{Fig6HeatMap, Fig6Map, MapOptions, fig6_heat_maps, in_use, write_fig6_maps};
+use crate::design::{
+    Fig6Map, Fig6Svg, MapOptions, fig6_heat_maps, in_use, render_fig6_svgs, write_fig6_svgs,
+};
 use crate::figures::{Figure, scenario_figures};
 use crate::sc::{ControlMode, DesignChoice, InertialLawChoice, RunOutput, Scenario, Summary};
 use crate::units::{eng, named, split_unit};
@@ -387,15 +389,16 @@ fn fig6_figure(map: Fig6Map) -> Figure {
     }
 }
 
-/// The Fig. 6 maps of a scenario's page, computed ahead of the page by
-/// [`page_maps`] (they depend on the analysis, not on the run).
+/// The Fig. 6 maps of a scenario's page, computed and drawn in memory ahead of
+/// the page by [`page_maps`] (they depend on the analysis, not on the run).
 #[derive(Debug)]
-pub struct PageMaps(Option<Result<Vec<Fig6HeatMap>, ReportError>>);
+pub struct PageMaps(Option<Result<Vec<Fig6Svg>, ReportError>>);
 
 /// The Fig. 6 maps [`write_scenario_report`] draws for scenario `s` with the
 /// analysis its run was resolved with (inertial scenarios with an analysis;
-/// none for others), computed but not drawn. `azel run` computes them while the
-/// simulation runs and hands them to [`write_scenario_report_with`]. A failure
+/// none for others), computed and drawn in memory, not written. `azel run`
+/// computes them while the simulation runs and hands them to
+/// [`write_scenario_report_with`], which writes them. A failure
 /// is kept and reported by the page, as if computed there.
 pub fn page_maps(s: &Scenario, analysis: Option<&PlatformReport>) -> PageMaps {
     PageMaps(analysis.filter(|_| has_maps(s)).map(|rep| {
@@ -403,7 +406,7 @@ pub fn page_maps(s: &Scenario, analysis: Option<&PlatformReport>) -> PageMaps {
             points: MAP_POINTS,
             ..MapOptions::default()
         };
-        fig6_heat_maps(rep, &s.sensors.gyro, &opts)
+        fig6_heat_maps(rep, &s.sensors.gyro, &opts).and_then(render_fig6_svgs)
     }))
 }
 
@@ -448,7 +451,7 @@ pub fn write_scenario_report_with(
     // trace) are independent: drawn on two threads, listed in this order.
     let draw_maps = move || {
         let PageMaps(m) = maps.unwrap_or_else(|| page_maps(s, analysis));
-        m.map(|m| m.and_then(|m| write_fig6_maps(&m, dir, "svg")))
+        m.map(|m| m.and_then(|m| write_fig6_svgs(&m, dir)))
     };
     let (maps, run_figs) = if shown {
         std::thread::scope(|sc| {

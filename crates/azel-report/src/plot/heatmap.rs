@@ -89,6 +89,32 @@ impl HeatMap {
     /// [`PlotError`] for an unknown extension, a grid whose sizes do not match
     /// `values`, fewer than 2 points per axis, or a backend failure.
     pub fn render(&self, path: &Path) -> Result<(), PlotError> {
+        self.check(path)?;
+        match format_of(path)? {
+            Format::Svg => self.draw(&Svg::new(path, self.size).into_drawing_area(), path),
+            Format::Png => self.draw(
+                &BitMapBackend::new(path, self.size).into_drawing_area(),
+                path,
+            ),
+        }
+    }
+
+    /// The SVG document [`HeatMap::render`] writes to an `.svg` `path`, drawn in
+    /// memory (so that it can be drawn before its folder may be written).
+    ///
+    /// # Errors
+    /// As [`HeatMap::render`], naming `path`.
+    pub fn render_svg(&self, path: &Path) -> Result<String, PlotError> {
+        self.check(path)?;
+        let mut doc = String::new();
+        self.draw(
+            &Svg::with_string(&mut doc, self.size).into_drawing_area(),
+            path,
+        )?;
+        Ok(doc)
+    }
+
+    fn check(&self, path: &Path) -> Result<(), PlotError> {
         ensure_font();
         let (nx, ny) = (self.x.len(), self.y.len());
         if nx < 2 || ny < 2 || self.values.len() != nx * ny {
@@ -101,13 +127,7 @@ impl HeatMap {
                 ),
             });
         }
-        match format_of(path)? {
-            Format::Svg => self.draw(&Svg::new(path, self.size).into_drawing_area(), path),
-            Format::Png => self.draw(
-                &BitMapBackend::new(path, self.size).into_drawing_area(),
-                path,
-            ),
-        }
+        Ok(())
     }
 
     pub(super) fn draw<DB: DrawingBackend>(
