@@ -241,14 +241,28 @@ fn default_computation_delay_s() -> f64 {
     DEFAULT_COMPUTATION_DELAY_S
 }
 
-/// The largest `w_m h` of the default step on a two-mass axis with friction on
-/// its motor side ([`SimulationSettings::default_step_s`]). A stiff shaft
-/// (835 Hz, `J_motor = 2 kg m^2`, `w_m` = 5,050 rad/s with LuGre) rings with
-/// the friction events, and its spec values are resolved only to about 1 %
-/// at any step (a chaotic run); at `w_m h = 0.32` they were within that
-/// spread of the finest runs, at 0.63 38 % off, and at one step per half
-/// sample (2.5) several times off (`azel-scenario/tests/step_convergence.rs`).
-pub const TWO_MASS_FRICTION_MAX_W_STEP: f64 = 0.25;
+/// The largest `w_m h` of the default step on a two-mass axis with LuGre
+/// friction on its motor side ([`SimulationSettings::default_step_s`]),
+/// `w_m = sqrt((k + sigma_0) / J_motor)`. Calibrated on the hardest case we
+/// know: a stiff shaft (835 Hz, `J_motor = 2 kg m^2`, `w_m` = 5,050 rad/s)
+/// under the paper's gains, a loop the analysis finds unstable, whose motor
+/// chatters against the shaft in a friction-bounded limit cycle (228,000
+/// reversals in 160 s). Such a run is chaotic (1e-12 rad starts move its
+/// pointing by 0.9 %); at `w_m h = 0.42` two halvings of the step moved it by
+/// 1.9 %, within twice that spread, at 0.63 by 38 %, and at one step per
+/// half sample (2.5) it came out 0.9 times too large
+/// (`azel-scenario/tests/step_convergence.rs`). A stable loop is far less
+/// demanding: with the built-in 123 Hz `elevation-mode` shaft (`J_motor = 4
+/// kg m^2`, `w_m` = 866 rad/s) and LuGre on the motor, the pointing at
+/// `w_m h = 0.43` is 1.2e-4 from its step-converged value.
+pub const TWO_MASS_LUGRE_MAX_W_STEP: f64 = 0.45;
+
+/// As [`TWO_MASS_LUGRE_MAX_W_STEP`] for the static law (3) on the motor side,
+/// `w_m = sqrt(k / J_motor)`: its stick/slip chatter is the more sensitive. On
+/// the stiff shaft at `w_m h = 0.42`, two halvings moved the pointing by 4.8 %
+/// against 2.2 % for 1e-12 rad starts (more than twice); at 0.30 by 4.5 %
+/// against 5.8 %.
+pub const TWO_MASS_STATIC_MAX_W_STEP: f64 = 0.3;
 
 impl SimulationSettings {
     /// The sample period, s.
@@ -268,13 +282,14 @@ impl SimulationSettings {
     ///   built-in 123 Hz mode, `w h = 0.39` at 0.5 ms);
     /// - `sqrt(k / J_min) T / n <= END_STOP_MAX_W_STEP` for each end stop
     ///   (the bound the validation enforces, `J_min` the axis's least inertia);
-    /// - `w_m T / n <= TWO_MASS_FRICTION_MAX_W_STEP` for a two-mass axis whose
+    /// - `w_m T / n <= ` [`TWO_MASS_LUGRE_MAX_W_STEP`] (LuGre) or
+    ///   [`TWO_MASS_STATIC_MAX_W_STEP`] (static law) for a two-mass axis whose
     ///   motor side carries friction, `w_m = sqrt((k + sigma_0) / J_motor)` the
     ///   motor's frequency against the shaft (`k`) and, under LuGre, the
     ///   bristles (`sigma_0`). The shaft is exact in the integrator, but the
-    ///   friction is explicit and rings with the motor at `w_m`: at one step
-    ///   per half sample a stiff shaft's run came out several times off
-    ///   ([`TWO_MASS_FRICTION_MAX_W_STEP`]).
+    ///   friction events follow the motor, which rings at `w_m`: at one step
+    ///   per half sample a stiff shaft's chattering motor came out several
+    ///   times off.
     ///
     /// `T` itself (`n = 1`) when the control rate is not a positive number (the
     /// validation then reports the rate).
@@ -302,8 +317,13 @@ impl SimulationSettings {
                     0.0
                 };
                 let w = ((r.stiffness_nm_per_rad + bristles) / r.motor_inertia_kg_m2).sqrt();
+                let max_w_step = if plant.friction_model == FrictionModel::Lugre {
+                    TWO_MASS_LUGRE_MAX_W_STEP
+                } else {
+                    TWO_MASS_STATIC_MAX_W_STEP
+                };
                 if w.is_finite() {
-                    n = n.max((w * period / TWO_MASS_FRICTION_MAX_W_STEP).ceil());
+                    n = n.max((w * period / max_w_step).ceil());
                 }
             }
             if let Some(e) = &a.disturbance.end_stops {
