@@ -176,8 +176,7 @@ impl PsdMotion {
         let period = n as f64 / fs;
         let mut planner = FftPlanner::<f64>::new();
         let ifft = planner.plan_fft_inverse(n);
-        let mut rates: [Vec<f64>; 3] = Default::default();
-        let mut angles: [Vec<f64>; 3] = Default::default();
+        let mut samples = vec![[0.0; 6]; n];
         for axis in 0..3 {
             if !valid[axis] {
                 continue;
@@ -207,14 +206,16 @@ impl PsdMotion {
             }
             ifft.process(&mut rate_c);
             ifft.process(&mut angle_c);
-            rates[axis] = rate_c.iter().map(|c| c.re).collect();
-            angles[axis] = angle_c.iter().map(|c| c.re).collect();
+            for ((x, r), a) in samples.iter_mut().zip(&rate_c).zip(&angle_c) {
+                x[axis] = r.re;
+                x[3 + axis] = a.re;
+            }
         }
         PsdRecord {
             dt_s: 1.0 / fs,
             period_s: period,
-            rates,
-            angles,
+            moving: valid,
+            samples,
         }
     }
 }
@@ -289,10 +290,12 @@ pub fn loglog(table: &[[f64; 2]], f: f64) -> f64 {
 pub struct PsdRecord {
     dt_s: f64,
     period_s: f64,
-    /// Body rates `[p, q, r]` at `k dt`, rad/s (empty: the axis does not move).
-    rates: [Vec<f64>; 3],
-    /// Their integrals, rad.
-    angles: [Vec<f64>; 3],
+    /// Which axes move (have a table).
+    moving: [bool; 3],
+    /// At `k dt`: the body rates `[p, q, r]` (rad/s) and their integrals (rad),
+    /// side by side so that one look-up serves the six signals (zero for an
+    /// axis that does not move; empty when none does).
+    samples: Vec<[f64; 6]>,
 }
 
 impl PsdRecord {
@@ -300,8 +303,8 @@ impl PsdRecord {
         PsdRecord {
             dt_s: 1.0,
             period_s: 1.0,
-            rates: Default::default(),
-            angles: Default::default(),
+            moving: [false; 3],
+            samples: Vec::new(),
         }
     }
 
@@ -316,27 +319,53 @@ impl PsdRecord {
     }
 
     /// The sampled rates of each axis, rad/s (empty for an axis without a table).
-    pub fn rate_samples(&self) -> &[Vec<f64>; 3] {
-        &self.rates
+    pub fn rate_samples(&self) -> [Vec<f64>; 3] {
+        [0, 1, 2].map(|i| {
+            if self.moving[i] {
+                self.samples.iter().map(|x| x[i]).collect()
+            } else {
+                Vec::new()
+            }
+        })
     }
 
     /// Angles `[roll, pitch, yaw]` and body rates `[p, q, r]` at `t_s` (cubic
     /// interpolation of the periodic record). Allocates nothing.
     #[inline]
     pub fn at(&self, t_s: f64) -> ([f64; 3], [f64; 3]) {
-        let x = (t_s / self.dt_s).rem_euclid(self.period_s / self.dt_s);
-        let (mut a, mut r) = ([0.0; 3], [0.0; 3]);
-        for i in 0..3 {
-            r[i] = catmull_rom(&self.rates[i], x);
-            a[i] = catmull_rom(&self.angles[i], x);
+        let v = &self.samples;
+        let n = v.len();
+        if n == 0 {
+            return ([0.0; 3], [0.0; 3]);
         }
-        (a, r)
+        let x = (t_s / self.dt_s).rem_euclid(self.period_s / self.dt_s);
+        let i = (x.floor() as usize).min(n - 1);
+        let u = x - i as f64;
+        // The neighbours on the periodic record, wrapped without a division.
+        let prev = if i == 0 { n - 1 } else { i - 1 };
+        let next = if i + 1 == n { 0 } else { i + 1 };
+        let next2 = if next + 1 == n { 0 } else { next + 1 };
+        let (p0, p1, p2, p3) = (&v[prev], &v[i], &v[next], &v[next2]);
+        let y: [f64; 6] = std::array::from_fn(|c| cubic([p0[c], p1[c], p2[c], p3[c]], u));
+        ([y[3], y[4], y[5]], [y[0], y[1], y[2]])
     }
+}
+
+/// Catmull-Rom's cubic through `p[1]` (at `u = 0`) and `p[2]` (at `u = 1`)
+/// with the neighbours `p[0]`, `p[3]`, at `u` in `[0, 1)`.
+#[inline]
+fn cubic([p0, p1, p2, p3]: [f64; 4], u: f64) -> f64 {
+    let u2 = u * u;
+    let u3 = u2 * u;
+    0.5 * (2.0 * p1
+        + (p2 - p0) * u
+        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2
+        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u3)
 }
 
 /// Catmull-Rom interpolation of the periodic samples `v` at fractional index `x`
 /// (`0 <= x < len`); 0 for an empty slice.
-#[inline]
+#[cfg(test)]
 fn catmull_rom(v: &[f64], x: f64) -> f64 {
     let n = v.len();
     if n == 0 {
@@ -344,16 +373,10 @@ fn catmull_rom(v: &[f64], x: f64) -> f64 {
     }
     let i = (x.floor() as usize).min(n - 1);
     let u = x - i as f64;
-    let p0 = v[(i + n - 1) % n];
-    let p1 = v[i];
-    let p2 = v[(i + 1) % n];
-    let p3 = v[(i + 2) % n];
-    let u2 = u * u;
-    let u3 = u2 * u;
-    0.5 * (2.0 * p1
-        + (p2 - p0) * u
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * u2
-        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * u3)
+    cubic(
+        [v[(i + n - 1) % n], v[i], v[(i + 1) % n], v[(i + 2) % n]],
+        u,
+    )
 }
 
 #[cfg(test)]
@@ -391,7 +414,8 @@ mod tests {
         let a = m.generate(NoiseSeed(3), 10.0);
         assert_eq!(a, m.generate(NoiseSeed(3), 10.0));
         assert_ne!(a, m.generate(NoiseSeed(4), 10.0));
-        assert!(a.rates[0].is_empty() && a.rates[2].is_empty());
+        let r = a.rate_samples();
+        assert!(r[0].is_empty() && r[2].is_empty() && !r[1].is_empty());
         assert!(a.period_s() >= 10.0);
     }
 
