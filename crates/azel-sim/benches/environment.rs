@@ -91,11 +91,25 @@ fn main() {
     });
     // The step a file with this shaft would get (the loader's default).
     two_mass.simulation.step_s = two_mass.simulation.default_step_s(&two_mass.plant);
-    let variants: [(&str, &Scenario); 4] = [
+    // The built-in `elevation-mode`'s shaft (123 Hz, J_m = 4 kg m^2) with the
+    // paper's LuGre friction on its motor and the rate sensors there: a loop
+    // the analysis finds stable (37.9 deg sampled phase margin), unlike the
+    // stiff shaft's, whose motor chatters against the shaft in a limit cycle.
+    let mut mode_123 = ideal.clone();
+    mode_123.plant.elevation.resonance = Some(Resonance {
+        motor_inertia_kg_m2: 4.0,
+        stiffness_nm_per_rad: 2.0e6,
+        damping_nm_s_per_rad: 103.0,
+        encoder: SensorSide::Motor,
+        tachometer: SensorSide::Motor,
+    });
+    mode_123.simulation.step_s = mode_123.simulation.default_step_s(&mode_123.plant);
+    let variants: [(&str, &Scenario); 5] = [
         ("ideal", &ideal),
         ("PSD base motion", &psd),
         ("CSV replay of (15) at 100 Hz", &csv),
-        ("two-mass elevation", &two_mass),
+        ("two-mass elevation, 835 Hz stiff shaft", &two_mass),
+        ("two-mass elevation, 123 Hz built-in mode", &mode_123),
     ];
     let specs: Vec<_> = variants
         .iter()

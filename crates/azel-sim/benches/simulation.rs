@@ -261,20 +261,18 @@ fn bench(c: &mut Criterion) {
     );
     let n = azel_sim::simulate(spec).unwrap().summary.numerics;
     println!(
-        "ideal: {} friction events, {} trial steps, {} accepted",
-        n.events,
-        n.derivative_evaluations / 4,
-        n.steps
+        "ideal: {} friction events, {} derivative evaluations, {} accepted steps",
+        n.events, n.derivative_evaluations, n.steps
     );
     for (g, (what, _, s)) in groups.iter().enumerate() {
         let w = best[g + 1];
         let n = azel_sim::simulate(s).unwrap().summary.numerics;
         let events = n.events;
         println!(
-            "with the {what} on: 160 s in {w:.3} s, {:.3} x the ideal ({:+.1} %), {events} friction events, {} trial steps, {} accepted, 0 allocations in the loop",
+            "with the {what} on: 160 s in {w:.3} s, {:.3} x the ideal ({:+.1} %), {events} friction events, {} derivative evaluations, {} accepted steps, 0 allocations in the loop",
             w / wall,
             100.0 * (w / wall - 1.0),
-            n.derivative_evaluations / 4,
+            n.derivative_evaluations,
             n.steps,
         );
     }
