@@ -81,9 +81,19 @@
 //! method's order 2 there (observed 1.8-3.7 in `tests/jitter.rs`), at a size
 //! that keeps every paper scenario within 0.1 % of its step-converged spec
 //! values at one step per sample (`azel-scenario/tests/step_convergence.rs`).
-//! A static-law axis held stuck takes no shift (the drive does not move it);
-//! a two-mass axis cuts the step at the change instead (its shaft's linear
-//! block takes matrix weights, which the shift does not fit).
+//! A static-law axis held stuck takes no shift (the drive does not move it).
+//! On a two-mass axis the shift is the drive's exact response through the
+//! shaft: the common mode's rigid response (`J_m + J_l`) plus the twist's
+//! forced response from rest (`torsion::TwistDrive`, closed forms in `e^{tL}`
+//! and `phi_1`), on the motor and load sides by their shares. It solves the
+//! shaft's linear part with the drive exactly, so the shifted variables see
+//! the shaft's block and no torque: a frictionless two-mass axis is exact at
+//! any delay (`tests/timing.rs`: the design's sampled two-mass loop to 1e-13)
+//! and is not cut at the change (three steps per sample where two now do).
+//! Where friction acts on the motor the step is still cut there: the light
+//! motor's friction would see the kink of its rate, whose error (at the
+//! built-in 123 Hz shaft with LuGre, 8e-4 of the pointing against 8e-5 cut)
+//! costs more accuracy than the third step costs time (12 %).
 //!
 //! **Two-mass axes** (`azel_plant::resonance`): the shaft's torsional oscillator
 //! (the twist `q_m - q` and its rate) is a second linear part, a 2x2 block per
@@ -113,8 +123,12 @@
 //! acceleration varies fastest; a 1/8-step first-order hold took it to 1.3e-4,
 //! the parabola to 2.6e-4 at no cost (`azel-scenario/tests/step_convergence.rs`:
 //! every paper scenario's spec values within 0.1 % of their step-converged
-//! values at the default step). A two-mass axis (its load rate inside the
-//! shaft's linear block) keeps the first-order hold.
+//! values at the default step). A two-mass axis's gyro (its load rate inside
+//! the shaft's linear block) keeps the first-order hold; the other axis's
+//! takes its parabola from the same step's stages, which are RK4's for its
+//! components (before, a two-mass axis put both gyros on the hold: the rigid
+//! azimuth of `elevation-mode` came out 5.6e-4 off its converged pointing
+//! with the change inside the step, 0 now).
 //!
 //! Accuracy and cost are measured in `tests/convergence.rs` and `benches/`.
 
@@ -125,8 +139,8 @@ use azel_plant::sensors::{GyroParams, GyroState, GyroStep};
 use azel_plant::{AXIS_NAMES, BaseState, FrictionModel};
 
 use crate::phi::{phi123, phi123_with_expm1};
-use crate::plant_model::{AngleTrig, AxisMode, N, PHI, PlantModel, Q, V, VM, Z};
-use crate::torsion::{Op, TorsionBlock};
+use crate::plant_model::{AngleTrig, AxisMode, N, PHI, PlantModel, Q, QM, V, VM, Z};
+use crate::torsion::{Op, TorquePiece, TorsionBlock, TwistDrive};
 use crate::{Numerics, SimError};
 
 /// Time tolerance of event location, s.
@@ -277,6 +291,31 @@ impl SwitchingTorque {
         target + (start - target) * (-self.rate_per_s * e).exp()
     }
 
+    /// The two pieces as the twist's response reads them ([`TwistDrive`]).
+    fn pieces(&self) -> [TorquePiece; 2] {
+        let excess = |start: f64, target: f64| {
+            if self.rate_per_s.is_infinite() {
+                0.0
+            } else {
+                start - target
+            }
+        };
+        [
+            TorquePiece {
+                start_s: 0.0,
+                target_nm: self.old_nm,
+                excess_nm: excess(self.start_nm, self.old_nm),
+                rate_per_s: self.rate_per_s,
+            },
+            TorquePiece {
+                start_s: self.a_s,
+                target_nm: self.new_nm,
+                excess_nm: excess(self.switch_nm, self.new_nm),
+                rate_per_s: self.rate_per_s,
+            },
+        ]
+    }
+
     /// `(int_0^x T, int_0^x (x - t) T)`.
     #[inline]
     fn moments(&self, x: f64) -> (f64, f64) {
@@ -290,16 +329,24 @@ impl SwitchingTorque {
 /// The drive's exact response over a step in which the command changes, at
 /// the stage times `k` = start, mid, end: the torque `T(t_k)`, N m, the angle
 /// `int_0^t (t - u) T du / J` (rad) and rate `int_0^t T du / J` (rad/s) it adds
-/// (`J` the axis's inertia at the step's start).
+/// (`J` the axis's inertia at the step's start), and the acceleration `T / J`.
+/// On a two-mass axis the response of the shaft's linear system: the common
+/// mode's (`J = J_m + J_l`) plus the twist's ([`TwistDrive`]) on the motor
+/// and the load sides.
 #[derive(Debug, Clone, Copy)]
 struct DriveShift {
     /// The change's instant after the step's start, s.
     a_s: f64,
     torque: StageTorques,
-    /// At the stage times, then at `a/2`, `a`, `(a + s)/2` (the gyro's split).
+    /// The load's (a rigid axis's) angle and rate at the stage times, then at
+    /// `a/2`, `a`, `(a + s)/2` (the gyro's split, rigid axes only).
     angle: [[f64; 2]; 6],
     rate: [[f64; 2]; 6],
-    inertia: [f64; 2],
+    /// The load's acceleration at the stage times, rad/s^2.
+    acc: StageTorques,
+    /// A two-mass axis's motor side at the stage times: angle, rate and
+    /// acceleration (zero on a rigid axis).
+    motor: [StageTorques; 3],
 }
 
 /// The drive torques at the stage times of one trial step: start, mid, end.
@@ -312,9 +359,6 @@ type Trial = ([f64; N], GyroInput);
 /// the rates at its ends (module docs, gyros).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum GyroInput {
-    /// The first-order hold (a two-mass axis: its load rate is inside the
-    /// shaft's linear block).
-    Linear,
     /// The parabola through the start, these mid-step rates (rad/s) and the end.
     Parabola([f64; 2]),
     /// The command changes `a_s` into the step, where the rate has a kink: one
@@ -632,11 +676,11 @@ impl Integrator {
 
     /// Advances to `t_end` (at most one nominal step ahead) with the held
     /// command and any scheduled change: one step, cut by events, and at the
-    /// change on a two-mass axis (a shaft's linear block takes matrix weights,
-    /// not RK4's, so the drive's shifted variables do not apply there; each
-    /// piece is exact as with any held command).
+    /// change where friction acts on a two-mass axis's motor (module docs:
+    /// the change inside the step leaves the light motor's friction a kink;
+    /// each piece is exact as with any held command).
     pub fn advance_step_to(&mut self, t_end: f64) -> Result<(), SimError> {
-        if self.has_resonance
+        if !self.shift_takes_change()
             && let Some((tc, _)) = self.pending
             && tc < t_end - EVENT_TIME_TOL_S
         {
@@ -644,6 +688,14 @@ impl Integrator {
             self.apply_pending_command(true);
         }
         self.advance_to(t_end)
+    }
+
+    /// Whether a command change inside a step is taken by the drive's exact
+    /// response (shifted variables) rather than by cutting the step: always on
+    /// rigid axes, and on two-mass axes without friction.
+    #[inline]
+    fn shift_takes_change(&self) -> bool {
+        !self.has_resonance || self.model.params.friction_model == FrictionModel::None
     }
 
     /// Integrates to `t_end` (one nominal step, possibly cut by events).
@@ -700,7 +752,7 @@ impl Integrator {
     fn trial_step(&mut self, s: f64) -> Trial {
         if let Some((tc, new)) = self.pending
             && tc < self.t + s
-            && !self.has_resonance
+            && self.shift_takes_change()
         {
             let shift = self.drive_shift(s, tc - self.t, new);
             return self.trial_step_with(s, shift.torque, Some(&shift));
@@ -721,18 +773,53 @@ impl Integrator {
             torque: [[0.0; 2]; 3],
             angle: [[0.0; 2]; 6],
             rate: [[0.0; 2]; 6],
-            inertia: j,
+            acc: [[0.0; 2]; 3],
+            motor: [[[0.0; 2]; 3]; 3],
         };
         let times = [0.0, 0.5 * s, s, 0.5 * a, a, 0.5 * (a + s)];
         for i in 0..2 {
             let p = self.switching_profile(i, a, new[i]);
+            // A stuck axis does not move whatever the drive (static law).
+            let moves = self.modes[i] != AxisMode::Stuck;
+            if let Some(r) = self.model.resonance(i) {
+                let (j_m, j_l) = (r.motor_inertia_kg_m2, j[i]);
+                let j_t = j_m + j_l;
+                let (w_m, w_l) = (j_l / j_t, j_m / j_t);
+                let twist = TwistDrive::new(
+                    [j_m, j_l],
+                    [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
+                    p.pieces(),
+                );
+                for (k, tau) in times.into_iter().take(3).enumerate() {
+                    let t_nm = p.at(tau);
+                    d.torque[k][i] = t_nm;
+                    if !moves {
+                        continue;
+                    }
+                    let (i0, i1) = p.moments(tau);
+                    let (x, xdd) = twist.map_or(([0.0; 2], 0.0), |tw| {
+                        let x = tw.at(tau);
+                        (x, tw.acceleration(x, t_nm))
+                    });
+                    let (big_u, u, acc) = (i1 / j_t, i0 / j_t, t_nm / j_t);
+                    d.angle[k][i] = big_u - w_l * x[0];
+                    d.rate[k][i] = u - w_l * x[1];
+                    d.acc[k][i] = acc - w_l * xdd;
+                    d.motor[0][k][i] = big_u + w_m * x[0];
+                    d.motor[1][k][i] = u + w_m * x[1];
+                    d.motor[2][k][i] = acc + w_m * xdd;
+                }
+                continue;
+            }
             for (k, tau) in times.into_iter().enumerate() {
                 let (i0, i1) = p.moments(tau);
                 if k < 3 {
                     d.torque[k][i] = p.at(tau);
+                    if moves {
+                        d.acc[k][i] = d.torque[k][i] / j[i];
+                    }
                 }
-                // A stuck axis does not move whatever the drive (static law).
-                if self.modes[i] != AxisMode::Stuck {
+                if moves {
                     d.rate[k][i] = i0 / j[i];
                     d.angle[k][i] = i1 / j[i];
                 }
@@ -798,6 +885,7 @@ impl Integrator {
         let shift = shift.copied();
         // The true state at stage time k (0: start, 1: mid, 2: end) from the
         // shifted one, and the shifted derivative from the true one.
+        let two_mass = self.has_resonance;
         let lift = |y: &[f64; N], k: usize| -> [f64; N] {
             let mut out = *y;
             if let Some(d) = &shift {
@@ -805,6 +893,10 @@ impl Integrator {
                     out[Q + i] += d.angle[k][i];
                     out[PHI + i] += d.angle[k][i];
                     out[V + i] += d.rate[k][i];
+                    if two_mass {
+                        out[QM + i] += d.motor[0][k][i];
+                        out[VM + i] += d.motor[1][k][i];
+                    }
                 }
             }
             out
@@ -815,7 +907,11 @@ impl Integrator {
                     f[Q + i] -= d.rate[k][i];
                     f[PHI + i] -= d.rate[k][i];
                     if modes[i] != AxisMode::Stuck {
-                        f[V + i] -= d.torque[k][i] / d.inertia[i];
+                        f[V + i] -= d.acc[k][i];
+                    }
+                    if two_mass {
+                        f[QM + i] -= d.motor[1][k][i];
+                        f[VM + i] -= d.motor[2][k][i];
                     }
                 }
             }
@@ -859,7 +955,7 @@ impl Integrator {
             }
             let ks = [&k1, &k2, &k3, &k4];
             let y1 = lift(&y1, 2);
-            let ends = (w_start, &base_end, y1[Q]);
+            let ends = (w_start, &base_end, &y1);
             let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
             self.dense = DenseStep {
                 s,
@@ -920,7 +1016,6 @@ impl Integrator {
         for j in 0..N {
             y1[j] = e[j] * y0[j] + w[j][0] * nu[j] + w[j][1] * (na[j] + nb[j]) + w[j][2] * nc[j];
         }
-        let mut gyro = GyroInput::Linear;
         for blk in blocks.clone() {
             let mut nab = [0.0; N];
             for j in 0..N {
@@ -931,17 +1026,20 @@ impl Integrator {
             blk.apply(Op::W1, &nab, &mut y1);
             blk.apply(Op::W2, &nc, &mut y1);
         }
+        // A rigid axis's angle and rate have no linear part: their stages are
+        // RK4's, which its gyro's parabola reads (a two-mass axis's gyro takes
+        // the first-order hold, `gyro_input`).
+        let y1 = lift(&y1, 2);
+        let ks = [&nu, &na, &nb, &nc];
+        let ends = (w_start, &base_end, &y1);
+        let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
         if blocks.clone().next().is_none() {
-            // The angles and rates have no linear part: their stages are RK4's.
-            let ks = [&nu, &na, &nb, &nc];
-            let ends = (w_start, &base_end, lift(&y1, 2)[Q]);
-            gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
             self.dense = DenseStep {
                 s,
                 k: [nu, na, nb, nc],
             };
         }
-        (lift(&y1, 2), gyro)
+        (y1, gyro)
     }
 
     /// What the gyros are fed over a step of length `s` from `y0` with stages
@@ -964,18 +1062,29 @@ impl Integrator {
         base_mid: &BaseState,
         trig: &AngleTrig,
         shift: Option<DriveShift>,
-        (w_start, base_end, psi_end): ([f64; 2], &BaseState, f64),
+        (w_start, base_end, y1): ([f64; 2], &BaseState, &[f64; N]),
     ) -> GyroInput {
-        if m.resonance(0).is_some() || m.resonance(1).is_some() {
-            return GyroInput::Linear;
-        }
+        let two_mass = [m.resonance(0).is_some(), m.resonance(1).is_some()];
+        let psi_end = y1[Q];
+        // A two-mass azimuth's load angle is inside its block: the base's
+        // projection reads it linearly between the ends.
+        let psi_mid = two_mass[0].then(|| 0.5 * (y0[Q] + psi_end));
         let off = shift.map_or(([0.0; 2], [0.0; 2]), |d| (d.angle[1], d.rate[1]));
-        let mid = Self::dense_at(y0, s, k, 0.5, base_mid, trig, off);
+        let mut mid = Self::dense_at(y0, s, k, 0.5, base_mid, trig, off, psi_mid);
+        // A two-mass axis's gyro: the first-order hold, as the parabola
+        // through the mean of its ends (its load rate is inside the block).
+        let w_end = base_end.projected_rates_sin_cos(trig.sin_cos(0, psi_end));
+        let linear =
+            |i: usize, th: f64| (1.0 - th) * (y0[V + i] + w_start[i]) + th * (y1[V + i] + w_end[i]);
+        for i in 0..2 {
+            if two_mass[i] {
+                mid[i] = linear(i, 0.5);
+            }
+        }
         match shift {
             Some(d) if s > 0.0 => {
                 let v_mid = Self::dense_rates(y0, s, k, 0.5, off.1);
                 let w_mid = [mid[0] - v_mid[0], mid[1] - v_mid[1]];
-                let w_end = base_end.projected_rates_sin_cos(trig.sin_cos(0, psi_end));
                 let thetas = [0.5 * d.a_s / s, d.a_s / s, 0.5 * (d.a_s + s) / s];
                 let mut rates = [[0.0; 2]; 3];
                 for j in 0..3 {
@@ -988,7 +1097,11 @@ impl Integrator {
                         th * (2.0 * th - 1.0),
                     ];
                     for i in 0..2 {
-                        rates[j][i] = v[i] + l[0] * w_start[i] + l[1] * w_mid[i] + l[2] * w_end[i];
+                        rates[j][i] = if two_mass[i] {
+                            linear(i, th)
+                        } else {
+                            v[i] + l[0] * w_start[i] + l[1] * w_mid[i] + l[2] * w_end[i]
+                        };
                     }
                 }
                 GyroInput::Split { a_s: d.a_s, rates }
@@ -1048,7 +1161,10 @@ impl Integrator {
     /// theta^3/3` (Hairer, Norsett and Wanner, *Solving ODEs I*, II.6; at
     /// one half `(5/24, 1/6, 1/6, -1/24)`), local error `O(s^4)`; plus
     /// `shift`, the drive's exact response there (angles, rates) when the
-    /// stages are those of the shifted variables.
+    /// stages are those of the shifted variables; `psi` the azimuth angle for
+    /// the base's projection when the extension does not hold it (a two-mass
+    /// azimuth's load angle is inside its block).
+    #[allow(clippy::too_many_arguments)]
     #[inline]
     fn dense_at(
         y0: &[f64; N],
@@ -1058,10 +1174,12 @@ impl Integrator {
         base: &BaseState,
         trig: &AngleTrig,
         (angle, rate): ([f64; 2], [f64; 2]),
+        psi: Option<f64>,
     ) -> [f64; 2] {
         let b = Self::dense_weights(theta);
         let at = |j: usize| Self::dense_value(y0, s, k, b, j);
-        let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0]));
+        let psi = psi.unwrap_or_else(|| at(Q) + angle[0]);
+        let w = base.projected_rates_sin_cos(trig.sin_cos(0, psi));
         [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]]
     }
 
@@ -1469,12 +1587,6 @@ impl Integrator {
                     let g = &mut self.gyro[i];
                     g.advance_quadratic(&first, self.omega[i], rates[0][i], rates[1][i]);
                     g.advance_quadratic(&second, rates[1][i], rates[2][i], omega1[i]);
-                }
-            }
-            GyroInput::Linear => {
-                let step = self.gyro_step_for(s);
-                for ((g, w0), w1) in self.gyro.iter_mut().zip(self.omega).zip(omega1) {
-                    g.advance(&step, w0, w1);
                 }
             }
         }

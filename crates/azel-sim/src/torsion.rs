@@ -248,6 +248,114 @@ impl TorsionBlock {
     }
 }
 
+/// One piece of a motor-side drive torque, `T(t) = T_c + D e^{-w (t - t_0)}`
+/// from `t_0` on (the current loop's lag; `D = 0` for an ideal loop).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorquePiece {
+    /// `t_0`, s after the step's start.
+    pub start_s: f64,
+    /// `T_c`, N m.
+    pub target_nm: f64,
+    /// `D`, N m.
+    pub excess_nm: f64,
+    /// `w`, 1/s.
+    pub rate_per_s: f64,
+}
+
+/// The twist's exact response from rest to a motor-side drive torque made of
+/// two [`TorquePiece`]s (the held command, then the new one from `t_0` of the
+/// second): the twist `x = (delta, delta')` obeys `x' = L x + b T(t) / J_m`,
+/// `b = (0, 1)`, `L` the oscillator of [`TorsionBlock`] (motor free), so
+///
+/// ```text
+/// x(t) = t phi_1(t L) b T_c / J_m + e^{-w t} t phi_1(t (L + w I)) b D / J_m   (one piece)
+/// x(t) = e^{(t - t_0) L} x(t_0) + (the second piece's, from t_0)             (past t_0)
+/// ```
+///
+/// each matrix function by Sylvester's formula on the complex pair (module
+/// docs). With the common mode's rigid response it is the drive's exact
+/// response on a two-mass axis, which the integrator takes out of the state
+/// as it does a rigid axis's: a command change inside a step then costs no cut.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TwistDrive {
+    omega2: f64,
+    two_zeta_omega: f64,
+    /// The damped frequency `sqrt(w^2 - (zeta w)^2)`, rad/s.
+    damped: f64,
+    inv_j_motor: f64,
+    pieces: [TorquePiece; 2],
+}
+
+impl TwistDrive {
+    /// The response of the motor-free oscillator `w^2 = k (1/J_m + 1/J_l)`,
+    /// `2 zeta w = c (1/J_m + 1/J_l)`; `None` when it is not oscillatory (as
+    /// [`TorsionBlock::new`]).
+    pub fn new([j_m, j_l]: [f64; 2], [k, c]: [f64; 2], pieces: [TorquePiece; 2]) -> Option<Self> {
+        let inv_j = 1.0 / j_m + 1.0 / j_l;
+        let omega2 = k * inv_j;
+        let two_zeta_omega = c * inv_j;
+        let disc = omega2 - 0.25 * two_zeta_omega * two_zeta_omega;
+        (disc > 0.0).then(|| TwistDrive {
+            omega2,
+            two_zeta_omega,
+            damped: disc.sqrt(),
+            inv_j_motor: 1.0 / j_m,
+            pieces,
+        })
+    }
+
+    /// `f(tau (L + sigma I)) v` for `f` = `e^z` (`which = 0`) or `phi_1`
+    /// (`which = 1`).
+    fn apply(&self, which: usize, sigma: f64, tau: f64, v: [f64; 2]) -> [f64; 2] {
+        if tau <= 0.0 {
+            return v;
+        }
+        let mu = C::new(tau * (sigma - 0.5 * self.two_zeta_omega), tau * self.damped);
+        let fz = exp_phi123(mu)[which];
+        let a1 = fz.im / mu.im;
+        let a0 = fz.re - mu.re * a1;
+        let mv = [
+            tau * (v[1] + sigma * v[0]),
+            tau * (-self.omega2 * v[0] + (sigma - self.two_zeta_omega) * v[1]),
+        ];
+        [a0 * v[0] + a1 * mv[0], a0 * v[1] + a1 * mv[1]]
+    }
+
+    /// The response from rest to piece `p` alone, `tau` after its start.
+    fn piece(&self, p: &TorquePiece, tau: f64) -> [f64; 2] {
+        if tau <= 0.0 {
+            return [0.0; 2];
+        }
+        let b = [0.0, tau * self.inv_j_motor];
+        let held = self.apply(1, 0.0, tau, b);
+        let mut x = [held[0] * p.target_nm, held[1] * p.target_nm];
+        if p.excess_nm != 0.0 && p.rate_per_s.is_finite() {
+            let lag = self.apply(1, p.rate_per_s, tau, b);
+            let e = (-p.rate_per_s * tau).exp() * p.excess_nm;
+            x[0] += e * lag[0];
+            x[1] += e * lag[1];
+        }
+        x
+    }
+
+    /// `(delta, delta')` at `t` after the step's start, rad and rad/s.
+    pub fn at(&self, t: f64) -> [f64; 2] {
+        let [first, second] = &self.pieces;
+        let a = second.start_s;
+        if t <= a {
+            return self.piece(first, t);
+        }
+        let xa = self.apply(0, 0.0, t - a, self.piece(first, a));
+        let x2 = self.piece(second, t - a);
+        [xa[0] + x2[0], xa[1] + x2[1]]
+    }
+
+    /// `delta''` for the twist `x` and the drive torque `t_nm`, rad/s^2.
+    pub fn acceleration(&self, [d0, d1]: [f64; 2], t_nm: f64) -> f64 {
+        t_nm * self.inv_j_motor - self.omega2 * d0 - self.two_zeta_omega * d1
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -277,6 +385,85 @@ mod tests {
                         (g - want[r][c]).abs() <= 1e-12 * scale,
                         "w {w}: [{r}][{c}] {g} vs {}",
                         want[r][c]
+                    );
+                }
+            }
+        }
+    }
+
+    /// The twist's forced response against an independent integration: many
+    /// small RK4 steps of `x' = L x + b T(t) / J_m` with the two-piece torque
+    /// (a lagged held command, then a jump and a lag to the new one).
+    #[test]
+    fn twist_drive_matches_fine_integration() {
+        let (jm, jl, k, c) = (2.0, 20.0, 5.0e7, 200.0);
+        for (w, a) in [(f64::INFINITY, 1.0e-4), (12_566.0, 1.0e-4), (3.0e3, 0.0)] {
+            let lagged = w.is_finite();
+            let first_torque = move |t: f64| {
+                if lagged {
+                    2.0 - 0.7 * (-w * t).exp()
+                } else {
+                    2.0
+                }
+            };
+            let at_a = first_torque(a);
+            let torque = move |t: f64| {
+                if t < a {
+                    first_torque(t)
+                } else if lagged {
+                    -1.5 + (at_a + 1.5) * (-w * (t - a)).exp()
+                } else {
+                    -1.5
+                }
+            };
+            let pieces = [
+                TorquePiece {
+                    start_s: 0.0,
+                    target_nm: 2.0,
+                    excess_nm: if lagged { -0.7 } else { 0.0 },
+                    rate_per_s: w,
+                },
+                TorquePiece {
+                    start_s: a,
+                    target_nm: -1.5,
+                    excess_nm: if lagged { at_a + 1.5 } else { 0.0 },
+                    rate_per_s: w,
+                },
+            ];
+            let d = TwistDrive::new([jm, jl], [k, c], pieces).unwrap();
+            let inv = 1.0 / jm + 1.0 / jl;
+            let f = |t: f64, x: [f64; 2]| [x[1], -k * inv * x[0] - c * inv * x[1] + torque(t) / jm];
+            let (mut x, mut t) = ([0.0; 2], 0.0);
+            for end in [a, 2.5e-4, 5e-4] {
+                let n = ((end - t) / 1e-8).round().max(1.0) as usize;
+                let h = (end - t) / n as f64;
+                for _ in 0..n {
+                    let k1 = f(t, x);
+                    let k2 = f(
+                        t + 0.5 * h,
+                        [x[0] + 0.5 * h * k1[0], x[1] + 0.5 * h * k1[1]],
+                    );
+                    let k3 = f(
+                        t + 0.5 * h,
+                        [x[0] + 0.5 * h * k2[0], x[1] + 0.5 * h * k2[1]],
+                    );
+                    let k4 = f(t + h, [x[0] + h * k3[0], x[1] + h * k3[1]]);
+                    for i in 0..2 {
+                        x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+                    }
+                    t += h;
+                }
+                t = end;
+                if end == 0.0 {
+                    continue;
+                }
+                let got = d.at(end);
+                for i in 0..2 {
+                    assert!(
+                        (got[i] - x[i]).abs() <= 1e-8 * x[i].abs().max(1e-15),
+                        "w {w}, t {end}: component {i}: {} vs {}",
+                        got[i],
+                        x[i]
                     );
                 }
             }

@@ -24,7 +24,7 @@ use azel_control::{
 };
 use azel_design::loops::{self, SampledClosedLoop};
 use azel_design::tf::Timing;
-use azel_plant::FrictionModel;
+use azel_plant::{FrictionModel, Resonance, SensorSide};
 use azel_scenario::{ControlMode, Scenario, builtin, resolve};
 use azel_sim::run::{CommandSource, Measurements, simulate_with};
 use azel_sim::setup::Profile;
@@ -201,6 +201,86 @@ fn inner_rate_pi_matches_the_design_model() {
         let model = loops::rate_pi(0.0, gain(&s), kp, ki, timing).unwrap();
         mismatch(&spec, &mut src, "az_rate_rad_s", &model, step)
     });
+}
+
+/// A two-mass azimuth (the built-in `elevation-mode`'s shaft: 123 Hz free
+/// mode, tachometer on the motor), frictionless: the command's change inside
+/// a step is taken through the shaft (the common mode's rigid response plus
+/// the twist's forced response, `azel_sim::torsion::TwistDrive`), not by
+/// cutting the step. Linear, both sides exact: the simulated load rate equals
+/// the design's sampled two-mass loop (`loops::rate_loops_filtered` on
+/// `loops::RatePlant::two_mass`) to rounding: every delay at 1 kHz, and the
+/// stable loops at 500 and 250 Hz.
+#[test]
+fn two_mass_inner_rate_pi_matches_the_design_model() {
+    let mut compared = 0;
+    for rate in RATES_HZ {
+        for fr in FRACTIONS {
+            let (mut s, _, timing) = base(rate, fr, ControlMode::Inertial);
+            let (j_m, k, c) = (4.0, 2.0e6, 103.0);
+            s.plant.azimuth.resonance = Some(Resonance {
+                motor_inertia_kg_m2: j_m,
+                stiffness_nm_per_rad: k,
+                damping_nm_s_per_rad: c,
+                encoder: SensorSide::Motor,
+                tachometer: SensorSide::Motor,
+            });
+            let mut spec = resolve(&s).unwrap().spec;
+            let InertialLaw::Cascade(g) = closed(&mut spec).config.inertial else {
+                unreachable!()
+            };
+            // A quarter of the rigid design's gains: the full ones destabilize
+            // the mode at most rates and delays.
+            let (kp, ki) = (
+                0.25 * g[0].inner_kp_v_s_per_rad,
+                0.25 * g[0].inner_ki_v_per_rad,
+            );
+            let plant = loops::RatePlant::two_mass(
+                s.plant.azimuth.drive.axis_torque_per_volt(),
+                [j_m, s.plant.inertia.azimuth_kg_m2(0.0)],
+                0.0,
+                [k, c],
+                true,
+            );
+            let none = azel_control::FilterChainConfig::default();
+            let model = loops::rate_loops_filtered(
+                &plant,
+                &s.sensors.gyro,
+                [kp, ki],
+                None,
+                [&none, &none],
+                timing,
+            )
+            .unwrap();
+            // A growing response would compare only its rounding (the mode at
+            // 123 Hz is beyond these gains at the slower rates and delays).
+            assert!(
+                rate < 1000.0 || model.pole_radius() < 1.0,
+                "stable at 1 kHz"
+            );
+            if model.pole_radius() >= 1.0 {
+                eprintln!(
+                    "{rate} Hz, d = {fr} T: unstable (|z| = {:.3})",
+                    model.pole_radius()
+                );
+                continue;
+            }
+            let mut cfg = PidConfig::pi(kp, ki, 1e6, 1.0 / rate);
+            cfg.anti_windup = AntiWindup::None;
+            let step = 1e-3;
+            let mut src = InnerPi {
+                pid: PidController::new(cfg).unwrap(),
+                r: step,
+            };
+            let e = mismatch(&spec, &mut src, "az_rate_rad_s", &model, step);
+            eprintln!(
+                "two-mass inner rate PI: {rate} Hz, d = {fr} T: max |sim - model| / step = {e:.2e}"
+            );
+            assert!(e < 1e-9, "two-mass at {rate} Hz, d = {fr} T: {e:.3e}");
+            compared += 1;
+        }
+    }
+    assert!(compared >= FRACTIONS.len() + 2, "compared {compared}");
 }
 
 /// The current loop in series with the torque: the simulator evaluates the lag
