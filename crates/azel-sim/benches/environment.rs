@@ -5,25 +5,28 @@
 //!
 //! - PSD base motion (`vehicle-vibration-psd`'s tables, synthesized from the seed),
 //! - a replayed CSV log of eq. (15) sampled at 100 Hz (the motion it replaces),
-//! - a two-mass elevation (a stiff shaft, mode near 835 Hz, sensors on the motor),
+//! - a two-mass elevation, twice: a stiff shaft (mode near 835 Hz, `J_m = 2
+//!   kg m^2`, sensors on the motor), a loop the analysis finds unstable whose
+//!   motor chatters against the shaft in a friction-bounded limit cycle (the
+//!   hardest case we know); and the built-in `elevation-mode`'s 123 Hz shaft
+//!   (`J_m = 4 kg m^2`) with LuGre on its motor and the sensors there, a stable
+//!   loop (37.9 deg sampled phase margin), the structural mode an engineer
+//!   meets,
 //!
 //! each printed as the ratio of the best of several interleaved CPU times (the
 //! thread's time on a CPU, `/proc/thread-self/schedstat`: the machine is shared).
 //! The runs differ in their motion, so the ratio holds the source's own cost and
 //! that of the friction events the motion causes.
 //!
-//! Measured 2026-12-15, session 6 (2-core machine, one step per sample, the
-//! command change inside the step, LuGre reversals from the step's continuous
-//! extension): PSD 1.39 x (7,256 friction events against 1,328), CSV 1.19 x
-//! (1,386 events), two-mass 31.7 x (228,032 events, 3.75 M steps). The
-//! two-mass run takes the step a file with its shaft gets: the friction on the
-//! 2 kg m^2 motor rings against the 835 Hz shaft, so the default step resolves
-//! `w_m = 5,050 rad/s` (`w_m h <= 0.25`, 21 steps per sample). At the step
-//! this bench used before (the sample period, cut at the command change) it
-//! ran at 5.2 x; at half a sample its elevation pointing came out 13 times the
-//! resolved value. The CSV source is within the issue's
-//! 25 %; for the others the event count and the step, not the sources
-//! themselves, dominate.
+//! Measured 2026-12-15, session 7: PSD 1.32 x (7,256 friction events against
+//! 1,328; 1.39 x before its six signals were read in one look-up), CSV 1.18 x
+//! (1,386 events), the stiff shaft 18.2 x (227,262 events, 2.31 M steps at
+//! 12 steps per sample; 31.7 x at 21 before the default step's bound was
+//! recalibrated and event searches shared their first stage), the 123 Hz
+//! shaft 3.22 x (1,676 events, 0.48 M steps: two per sample, and the cut at
+//! the command change because friction acts on the motor). The CSV source is
+//! within the 25 %; for the others the event count and the step, not
+//! the sources themselves, dominate.
 //!
 //! Run: `cargo bench -p azel-sim --bench environment`.
 
