@@ -1444,6 +1444,32 @@ impl Integrator {
                 probe -= g_m / dg - 0.5 * eps;
             }
         }
+        // A command change inside the bracket makes a stuck axis's breakaway
+        // function jump there (an ideal current loop's torque steps): a
+        // breakaway at the change itself, the new command breaking the axis
+        // loose, is found by one trial step to the change, where the regula
+        // falsi on the jump would bisect to the tolerance (40 trial steps).
+        // Else the bracket keeps the smooth side that holds the crossing.
+        if kind == Event::Breakaway
+            && let Some((tc, _)) = self.pending
+            && tc - self.t > lo
+            && tc - self.t < hi
+        {
+            let a = tc - self.t;
+            let y_a = self.trial_step(a);
+            let g_before = self.event_g(axis, kind, &y_a.0, tc);
+            if g_before < 0.0 {
+                (hi, g_hi, y_hi) = (a, g_before, y_a);
+            } else {
+                // Just past the change: the new target's torque.
+                let after = tc + EVENT_TIME_TOL_S;
+                let g_after = self.event_g(axis, kind, &y_a.0, after);
+                if g_after < 0.0 {
+                    return (a, y_a);
+                }
+                (lo, g_lo) = (a, g_after);
+            }
+        }
         // A LuGre reversal is taken within its bracket past the zero (module
         // docs); the static law's events to the full tolerance.
         let tol = if kind == Event::Reversal
