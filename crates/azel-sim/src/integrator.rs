@@ -1399,7 +1399,10 @@ impl Integrator {
     /// slope) is the answer (one trial step for most); otherwise the search goes
     /// on from the bracket so narrowed (Illinois regula falsi to the same
     /// window). The static law's arrival at rest (which sets the velocity to
-    /// zero and decides sticking there) and breakaway keep the regula falsi to
+    /// zero and decides sticking there) is found the same way to
+    /// [`EVENT_TIME_TOL_S`] (7 trial steps each by the regula falsi alone, 3
+    /// now). A breakaway is tried at a command change inside the bracket first
+    /// (the breakaway function jumps there), then by the regula falsi to
     /// [`EVENT_TIME_TOL_S`].
     fn locate(
         &mut self,
@@ -1412,8 +1415,8 @@ impl Integrator {
         let g0 = self.event_g(axis, kind, &self.y, self.t).max(0.0);
         let (mut lo, mut g_lo) = (0.0, g0);
         let (mut hi, mut g_hi, mut y_hi) = (s, g_end, y_end);
+        let lugre = self.model.params.friction_model == FrictionModel::Lugre;
         if kind == Event::Reversal
-            && self.model.params.friction_model == FrictionModel::Lugre
             && let Some((m, slope)) = if self.has_resonance {
                 self.reversal_estimate(axis, s, &y_end.0)
             } else {
@@ -1422,7 +1425,13 @@ impl Integrator {
         {
             // g = direction v falls through zero: its slope is sgn(v0) v'.
             let dg = self.y[self.model.friction_rate_index(axis)].signum() * slope;
-            let eps = reversal_window_s(s);
+            // LuGre's window; the static law's arrival at rest to the full
+            // tolerance (Newton from an O(s^4) estimate gets there in one or two).
+            let eps = if lugre {
+                reversal_window_s(s)
+            } else {
+                EVENT_TIME_TOL_S
+            };
             // Aim half the bracket past the zero; accept a probe past it whose
             // distance to the zero (-g / g', to first order) is below the bracket;
             // else a Newton step with the interpolant's slope.
