@@ -55,6 +55,22 @@ fn with_base_motion(table: &str) -> String {
     format!("{}{}{}", &text[..a], table, &text[b..])
 }
 
+/// `base` with a two-mass elevation (motor-side inertia `j_m`, shaft `k`, `c`;
+/// encoder and tachometer on the motor) at the step a file with this shaft
+/// gets (the loader's default).
+fn with_motor_side_shaft(base: &Scenario, j_m: f64, k: f64, c: f64) -> Scenario {
+    let mut s = base.clone();
+    s.plant.elevation.resonance = Some(Resonance {
+        motor_inertia_kg_m2: j_m,
+        stiffness_nm_per_rad: k,
+        damping_nm_s_per_rad: c,
+        encoder: SensorSide::Motor,
+        tachometer: SensorSide::Motor,
+    });
+    s.simulation.step_s = s.simulation.default_step_s(&s.plant);
+    s
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; nothing to configure.
     let ideal = azel_scenario::builtin(NAME).unwrap().load().unwrap();
@@ -84,29 +100,12 @@ fn main() {
     )
     .unwrap();
     let csv = azel_scenario::load_file(&path).expect("loads");
-    let mut two_mass = ideal.clone();
-    two_mass.plant.elevation.resonance = Some(Resonance {
-        motor_inertia_kg_m2: 2.0,
-        stiffness_nm_per_rad: 5.0e7,
-        damping_nm_s_per_rad: 200.0,
-        encoder: SensorSide::Motor,
-        tachometer: SensorSide::Motor,
-    });
-    // The step a file with this shaft would get (the loader's default).
-    two_mass.simulation.step_s = two_mass.simulation.default_step_s(&two_mass.plant);
+    let two_mass = with_motor_side_shaft(&ideal, 2.0, 5.0e7, 200.0);
     // The built-in `elevation-mode`'s shaft (123 Hz, J_m = 4 kg m^2) with the
     // paper's LuGre friction on its motor and the rate sensors there: a loop
     // the analysis finds stable (37.9 deg sampled phase margin), unlike the
     // stiff shaft's, whose motor chatters against the shaft in a limit cycle.
-    let mut mode_123 = ideal.clone();
-    mode_123.plant.elevation.resonance = Some(Resonance {
-        motor_inertia_kg_m2: 4.0,
-        stiffness_nm_per_rad: 2.0e6,
-        damping_nm_s_per_rad: 103.0,
-        encoder: SensorSide::Motor,
-        tachometer: SensorSide::Motor,
-    });
-    mode_123.simulation.step_s = mode_123.simulation.default_step_s(&mode_123.plant);
+    let mode_123 = with_motor_side_shaft(&ideal, 4.0, 2.0e6, 103.0);
     let variants: [(&str, &Scenario); 5] = [
         ("ideal", &ideal),
         ("PSD base motion", &psd),
