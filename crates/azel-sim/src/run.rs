@@ -40,8 +40,8 @@
 //! The plant steps stay on the grid `k T + j h` (`h = step_s` divides `T`). The
 //! command change at `t_k + d` is taken inside the step that contains it, the
 //! drive torque's exact moments over the step set its stage torques
-//! (`Integrator::advance_steps_switching`; a two-mass axis cuts the step there
-//! instead); so the default one step per sample (`h = T`) costs one step per
+//! (`Integrator::advance_steps_switching`; a two-mass axis with friction on
+//! its motor cuts the step there instead); so the default one step per sample (`h = T`) costs one step per
 //! sample, not two. With jitter the steps run from reading to reading instead:
 //! the span `t_{k+1} - t_k = T + delta_{k+1} - delta_k` is divided into the
 //! nearest whole number of equal steps of about `h` (one at the default), so a
