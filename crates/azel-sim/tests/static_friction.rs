@@ -111,3 +111,39 @@ fn a_coasting_axis_sticks_when_it_stops() {
     assert_eq!(it.state()[V], 0.0);
     assert!(it.stats().events >= 2);
 }
+
+/// A command that breaks a stuck axis loose takes effect `d` into a step: the
+/// breakaway is at the change itself (the breakaway function jumps there with
+/// an ideal current loop), found by one trial step to the change. The run
+/// equals the one that cuts the step at the change by hand, bit for bit, at a
+/// few evaluations; the regula falsi on the jump bisected it to 1e-12 s, about
+/// 120 evaluations.
+#[test]
+fn a_breakaway_at_the_command_change_is_taken_at_the_change() {
+    let p = PlatformParams::paper(FrictionModel::Static);
+    let per_volt = p.azimuth.drive.axis_torque_per_volt();
+    let fs = p.azimuth.friction.positive.static_nm;
+    let hold = [0.5 * fs / per_volt, 0.0];
+    let kick = [2.0 * fs / per_volt, 0.0];
+    let (h, d) = (1e-3, 1e-4);
+    let mut inside = integrator(FrictionModel::Static, at_rest(0.0, 0.0), h);
+    inside
+        .advance_steps_switching([hold, kick], d, 0.0, 1, 1)
+        .expect("steps");
+    let mut cut = integrator(FrictionModel::Static, at_rest(0.0, 0.0), h);
+    cut.advance_until(hold, d).expect("to the change");
+    cut.advance_until(kick, h).expect("past it");
+    assert_eq!(inside.time_s(), cut.time_s());
+    assert_eq!(inside.state(), cut.state());
+    assert_eq!(inside.modes(), cut.modes());
+    assert!(matches!(inside.modes()[0], AxisMode::Sliding { direction } if direction > 0.0));
+    assert!(inside.state()[V] > 0.0, "broke loose");
+    let (a, b) = (inside.stats(), cut.stats());
+    assert_eq!((a.events, b.events), (1, 1));
+    assert!(
+        a.derivative_evaluations <= 16,
+        "{} evaluations (the cut run: {})",
+        a.derivative_evaluations,
+        b.derivative_evaluations
+    );
+}
