@@ -244,10 +244,12 @@ fn stiff_two_mass(friction: &str) -> Scenario {
 /// the step at any step, and with 1e-12 rad of its start), so it is held to
 /// that: over the default step and two halvings its values spread by at most
 /// twice their spread over five starts 1e-12 rad apart, or 2 %; one step per
-/// half sample (the default before the motor's frequency set it) is 90 % off
-/// under LuGre and 123 % under the static law (measured: step spread 0.86 %
-/// against 0.81 % over starts under LuGre, 4.5 % against 3.7 % under the
-/// static law).
+/// half sample (the default before the motor's frequency set it) is off by
+/// more (measured with the load's gyro on the shaft's continuous extension:
+/// step spread 0.30 % against 0.37 % over starts and 3.3 % at half the sample
+/// under LuGre; 5.1 % against 4.3 %, and 10 %, under the static law; with the
+/// gyro on the first-order hold, as before, half the sample was 90 % and
+/// 123 % off).
 #[test]
 fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() {
     for friction in ["lugre", "static"] {
@@ -278,9 +280,11 @@ fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() 
             spread <= (2.0 * by_start).max(0.02),
             "{friction}: {spread:.2e} against {by_start:.2e}"
         );
+        // One step per half sample is not resolved: further off than the
+        // default's spread, by half as much again.
         assert!(
-            old_off > 0.2,
-            "{friction}: the old default is no longer wrong: {old_off:.2e}"
+            old_off > 1.5 * spread.max(by_start),
+            "{friction}: half the sample is resolved too: {old_off:.2e}"
         );
     }
 }

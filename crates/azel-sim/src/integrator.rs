@@ -123,12 +123,17 @@
 //! acceleration varies fastest; a 1/8-step first-order hold took it to 1.3e-4,
 //! the parabola to 2.6e-4 at no cost (`azel-scenario/tests/step_convergence.rs`:
 //! every paper scenario's spec values within 0.1 % of their step-converged
-//! values at the default step). A two-mass axis's gyro (its load rate inside
-//! the shaft's linear block) keeps the first-order hold; the other axis's
-//! takes its parabola from the same step's stages, which are RK4's for its
-//! components (before, a two-mass axis put both gyros on the hold: the rigid
-//! azimuth of `elevation-mode` came out 5.6e-4 off its converged pointing
-//! with the change inside the step, 0 now).
+//! values at the default step). On a two-mass axis the middle value comes
+//! from the step's exponential continuous extension (the shaft's block at
+//! half the step, `TorsionBlock::dense`; exact for a forcing quadratic in
+//! time, RK4's extension where the block is zero). Before, a two-mass axis
+//! put both gyros on the first-order hold: the load's gyro lost about
+//! `(w h)^2 / 8` of the mode's oscillation, and on the stiff 835 Hz shaft with
+//! LuGre on its motor one step per half sample came out 13 times its resolved
+//! pointing, now 3 % off (`azel-scenario/tests/step_convergence.rs`); at the
+//! built-in 123 Hz shaft with LuGre, 5e-5 off converged at the default step,
+//! 2e-5 now; `elevation-mode`'s rigid azimuth had read the hold across the
+//! command change's kink (5.6e-4 off), exact now.
 //!
 //! Accuracy and cost are measured in `tests/convergence.rs` and `benches/`.
 
@@ -351,6 +356,10 @@ struct DriveShift {
 
 /// The drive torques at the stage times of one trial step: start, mid, end.
 type StageTorques = [[f64; 2]; 3];
+
+/// The shafts' corrections (angles, rates) to RK4's continuous extension at
+/// `theta` of a step with two-mass axes (`TorsionBlock::dense`).
+type TwistExtension<'a> = Option<&'a dyn Fn(f64) -> ([f64; 2], [f64; 2])>;
 
 /// A trial step's end state and what its gyros are fed.
 type Trial = ([f64; N], GyroInput);
@@ -790,9 +799,11 @@ impl Integrator {
                     [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
                     p.pieces(),
                 );
-                for (k, tau) in times.into_iter().take(3).enumerate() {
+                for (k, tau) in times.into_iter().enumerate() {
                     let t_nm = p.at(tau);
-                    d.torque[k][i] = t_nm;
+                    if k < 3 {
+                        d.torque[k][i] = t_nm;
+                    }
                     if !moves {
                         continue;
                     }
@@ -804,10 +815,12 @@ impl Integrator {
                     let (big_u, u, acc) = (i1 / j_t, i0 / j_t, t_nm / j_t);
                     d.angle[k][i] = big_u - w_l * x[0];
                     d.rate[k][i] = u - w_l * x[1];
-                    d.acc[k][i] = acc - w_l * xdd;
-                    d.motor[0][k][i] = big_u + w_m * x[0];
-                    d.motor[1][k][i] = u + w_m * x[1];
-                    d.motor[2][k][i] = acc + w_m * xdd;
+                    if k < 3 {
+                        d.acc[k][i] = acc - w_l * xdd;
+                        d.motor[0][k][i] = big_u + w_m * x[0];
+                        d.motor[1][k][i] = u + w_m * x[1];
+                        d.motor[2][k][i] = acc + w_m * xdd;
+                    }
                 }
                 continue;
             }
@@ -956,7 +969,7 @@ impl Integrator {
             let ks = [&k1, &k2, &k3, &k4];
             let y1 = lift(&y1, 2);
             let ends = (w_start, &base_end, &y1);
-            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
+            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends, None);
             self.dense = DenseStep {
                 s,
                 k: [k1, k2, k3, k4],
@@ -1032,7 +1045,26 @@ impl Integrator {
         let y1 = lift(&y1, 2);
         let ks = [&nu, &na, &nb, &nc];
         let ends = (w_start, &base_end, &y1);
-        let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends);
+        // The shafts' part of the continuous extension at theta (the angles'
+        // and rates' corrections to RK4's, which the scalar part is).
+        let mut nab = [0.0; N];
+        for j in 0..N {
+            nab[j] = na[j] + nb[j];
+        }
+        let twist = |theta: f64| -> ([f64; 2], [f64; 2]) {
+            let mut out = [0.0; N];
+            let b = Self::dense_weights(theta);
+            for blk in blocks.clone() {
+                blk.dense(theta, [y0, &nu, &nab, &nc], b, &mut out);
+            }
+            ([out[Q], out[Q + 1]], [out[V], out[V + 1]])
+        };
+        let twist: TwistExtension = if blocks.clone().next().is_some() {
+            Some(&twist)
+        } else {
+            None
+        };
+        let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends, twist);
         if blocks.clone().next().is_none() {
             self.dense = DenseStep {
                 s,
@@ -1044,9 +1076,11 @@ impl Integrator {
 
     /// What the gyros are fed over a step of length `s` from `y0` with stages
     /// `k`: the parabola through the mid-step rates, or with a command change
-    /// inside the step (`shift`) two parabolas meeting at the change; the
-    /// first-order hold with a two-mass axis. `ends`: the base's part of the
-    /// rates at the start, and the base and azimuth angle at the end.
+    /// inside the step (`shift`) two parabolas meeting at the change. `ends`:
+    /// the base's part of the rates at the start, the base and the state at the
+    /// end. `twist`: on a two-mass axis, the shaft's corrections (angles, rates)
+    /// to RK4's continuous extension at `theta`
+    /// ([`crate::torsion::TorsionBlock::dense`]).
     ///
     /// At the split points the axis rates come from the continuous extension
     /// plus the drive's exact response; the base's part, smooth across the
@@ -1055,7 +1089,7 @@ impl Integrator {
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn gyro_input(
-        m: &PlantModel,
+        _m: &PlantModel,
         y0: &[f64; N],
         s: f64,
         k: [&[f64; N]; 4],
@@ -1063,33 +1097,27 @@ impl Integrator {
         trig: &AngleTrig,
         shift: Option<DriveShift>,
         (w_start, base_end, y1): ([f64; 2], &BaseState, &[f64; N]),
+        twist: TwistExtension,
     ) -> GyroInput {
-        let two_mass = [m.resonance(0).is_some(), m.resonance(1).is_some()];
-        let psi_end = y1[Q];
-        // A two-mass azimuth's load angle is inside its block: the base's
-        // projection reads it linearly between the ends.
-        let psi_mid = two_mass[0].then(|| 0.5 * (y0[Q] + psi_end));
+        let correction = |theta: f64| twist.map(|f| f(theta));
         let off = shift.map_or(([0.0; 2], [0.0; 2]), |d| (d.angle[1], d.rate[1]));
-        let mut mid = Self::dense_at(y0, s, k, 0.5, base_mid, trig, off, psi_mid);
-        // A two-mass axis's gyro: the first-order hold, as the parabola
-        // through the mean of its ends (its load rate is inside the block).
-        let w_end = base_end.projected_rates_sin_cos(trig.sin_cos(0, psi_end));
-        let linear =
-            |i: usize, th: f64| (1.0 - th) * (y0[V + i] + w_start[i]) + th * (y1[V + i] + w_end[i]);
-        for i in 0..2 {
-            if two_mass[i] {
-                mid[i] = linear(i, 0.5);
-            }
-        }
+        let mid = Self::dense_at(y0, s, k, 0.5, base_mid, trig, off, correction(0.5));
         match shift {
             Some(d) if s > 0.0 => {
-                let v_mid = Self::dense_rates(y0, s, k, 0.5, off.1);
+                let mut v_mid = Self::dense_rates(y0, s, k, 0.5, off.1);
+                let w_end = base_end.projected_rates_sin_cos(trig.sin_cos(0, y1[Q]));
+                if let Some((_, dv)) = correction(0.5) {
+                    v_mid = [v_mid[0] + dv[0], v_mid[1] + dv[1]];
+                }
                 let w_mid = [mid[0] - v_mid[0], mid[1] - v_mid[1]];
                 let thetas = [0.5 * d.a_s / s, d.a_s / s, 0.5 * (d.a_s + s) / s];
                 let mut rates = [[0.0; 2]; 3];
                 for j in 0..3 {
                     let th = thetas[j];
-                    let v = Self::dense_rates(y0, s, k, th, d.rate[j + 3]);
+                    let mut v = Self::dense_rates(y0, s, k, th, d.rate[j + 3]);
+                    if let Some((_, dv)) = correction(th) {
+                        v = [v[0] + dv[0], v[1] + dv[1]];
+                    }
                     // Lagrange's parabola through theta = 0, 1/2, 1.
                     let l = [
                         (2.0 * th - 1.0) * (th - 1.0),
@@ -1097,11 +1125,7 @@ impl Integrator {
                         th * (2.0 * th - 1.0),
                     ];
                     for i in 0..2 {
-                        rates[j][i] = if two_mass[i] {
-                            linear(i, th)
-                        } else {
-                            v[i] + l[0] * w_start[i] + l[1] * w_mid[i] + l[2] * w_end[i]
-                        };
+                        rates[j][i] = v[i] + l[0] * w_start[i] + l[1] * w_mid[i] + l[2] * w_end[i];
                     }
                 }
                 GyroInput::Split { a_s: d.a_s, rates }
@@ -1161,9 +1185,9 @@ impl Integrator {
     /// theta^3/3` (Hairer, Norsett and Wanner, *Solving ODEs I*, II.6; at
     /// one half `(5/24, 1/6, 1/6, -1/24)`), local error `O(s^4)`; plus
     /// `shift`, the drive's exact response there (angles, rates) when the
-    /// stages are those of the shifted variables; `psi` the azimuth angle for
-    /// the base's projection when the extension does not hold it (a two-mass
-    /// azimuth's load angle is inside its block).
+    /// stages are those of the shifted variables; `twist`, a two-mass axis's
+    /// shaft corrections there (angles, rates; the load's angle and rate are
+    /// inside its block).
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn dense_at(
@@ -1174,13 +1198,19 @@ impl Integrator {
         base: &BaseState,
         trig: &AngleTrig,
         (angle, rate): ([f64; 2], [f64; 2]),
-        psi: Option<f64>,
+        twist: Option<([f64; 2], [f64; 2])>,
     ) -> [f64; 2] {
         let b = Self::dense_weights(theta);
         let at = |j: usize| Self::dense_value(y0, s, k, b, j);
-        let psi = psi.unwrap_or_else(|| at(Q) + angle[0]);
-        let w = base.projected_rates_sin_cos(trig.sin_cos(0, psi));
-        [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]]
+        let Some((dq, dv)) = twist else {
+            let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0]));
+            return [at(V) + rate[0] + w[0], at(V + 1) + rate[1] + w[1]];
+        };
+        let w = base.projected_rates_sin_cos(trig.sin_cos(0, at(Q) + angle[0] + dq[0]));
+        [
+            at(V) + rate[0] + dv[0] + w[0],
+            at(V + 1) + rate[1] + dv[1] + w[1],
+        ]
     }
 
     /// The value of an axis's event function at `y` at time `t`: non-negative

@@ -248,20 +248,24 @@ fn default_computation_delay_s() -> f64 {
 /// under the paper's gains, a loop the analysis finds unstable, whose motor
 /// chatters against the shaft in a friction-bounded limit cycle (228,000
 /// reversals in 160 s). Such a run is chaotic (1e-12 rad starts move its
-/// pointing by 0.9 %); at `w_m h = 0.42` two halvings of the step moved it by
-/// 1.9 %, within twice that spread, at 0.63 by 38 %, and at one step per
-/// half sample (2.5) it came out 0.9 times too large
-/// (`azel-scenario/tests/step_convergence.rs`). A stable loop is far less
+/// pointing by 0.4-0.9 %). With the load's gyro on the first-order hold, at
+/// `w_m h = 0.42` two halvings of the step moved the pointing by 1.9 %, at
+/// 0.63 by 38 % (`azel-scenario/tests/step_convergence.rs`). With the gyro on
+/// the shaft's continuous extension (now) the default's halvings move it by
+/// 0.3 %, and the step could grow: 1.2 % off the resolved value at
+/// `w_m h = 1.26`, 5.7 % at 2.5 (not yet taken). A stable loop is far less
 /// demanding: with the built-in 123 Hz `elevation-mode` shaft (`J_motor = 4
 /// kg m^2`, `w_m` = 866 rad/s) and LuGre on the motor, the pointing at
-/// `w_m h = 0.43` is 1.2e-4 from its step-converged value.
+/// `w_m h = 0.43` is 2e-5 from its step-converged value.
 pub const TWO_MASS_LUGRE_MAX_W_STEP: f64 = 0.45;
 
 /// As [`TWO_MASS_LUGRE_MAX_W_STEP`] for the static law (3) on the motor side,
 /// `w_m = sqrt(k / J_motor)`: its stick/slip chatter is the more sensitive. On
-/// the stiff shaft at `w_m h = 0.42`, two halvings moved the pointing by 4.8 %
-/// against 2.2 % for 1e-12 rad starts (more than twice); at 0.30 by 4.5 %
-/// against 5.8 %.
+/// the stiff shaft at `w_m h = 0.42`, with the gyro on the hold, two halvings
+/// moved the pointing by 4.8 % against 2.2 % for 1e-12 rad starts (more than
+/// twice); at 0.30 by 4.5 % against 5.8 %. With the gyro on the extension:
+/// 5.1 % against 4.3 % at 0.30; 0.8 % off the resolved value at 0.63, 7 % at
+/// 1.25.
 pub const TWO_MASS_STATIC_MAX_W_STEP: f64 = 0.3;
 
 impl SimulationSettings {
@@ -277,9 +281,9 @@ impl SimulationSettings {
     ///   (`Integrator::advance_steps_switching`); at the paper's 1 ms every
     ///   paper scenario's spec values are within 0.1 % of their step-converged
     ///   values (`azel-scenario/tests/step_convergence.rs`);
-    /// - `n >= 2` with a two-mass axis: its gyro reads the load rate through a
-    ///   first-order hold, which needs the mode's oscillation resolved (at the
-    ///   built-in 123 Hz mode, `w h = 0.39` at 0.5 ms);
+    /// - `n >= 2` with a two-mass axis: the mode's oscillation resolved (at the
+    ///   built-in 123 Hz mode, `w h = 0.39` at 0.5 ms; with LuGre on its motor
+    ///   one step per sample put the pointing 6.8e-4 off converged, two 2e-5);
     /// - `sqrt(k / J_min) T / n <= END_STOP_MAX_W_STEP` for each end stop
     ///   (the bound the validation enforces, `J_min` the axis's least inertia);
     /// - `w_m T / n <= ` [`TWO_MASS_LUGRE_MAX_W_STEP`] (LuGre) or

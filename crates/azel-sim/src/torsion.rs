@@ -142,6 +142,8 @@ pub struct TorsionBlock {
     /// `e^{hL/2}`, `(h/2) phi_1(hL/2)`, `e^{hL}` and the three weights, each minus
     /// its value at `L = 0`.
     ops: [M2; 6],
+    /// The step length, s.
+    h: f64,
 }
 
 /// Which operator of the step ([`TorsionBlock::apply`]).
@@ -213,6 +215,7 @@ impl TorsionBlock {
             omega2,
             two_zeta_omega,
             ops,
+            h,
         })
     }
 
@@ -230,6 +233,63 @@ impl TorsionBlock {
         out[Q + i] -= self.w_l * c0;
         out[VM + i] += self.w_m * c1;
         out[V + i] -= self.w_l * c1;
+    }
+
+    /// The step's continuous extension at `theta h`, `0 < theta <= 1`: adds to
+    /// `out` (which holds the scalar part, RK4's continuous extension) the
+    /// twist's corrections of
+    ///
+    /// ```text
+    /// y(theta h) = e^{theta h L} y_0 + h (b_1 N_0 + b_2 (N_a + N_b) + b_4 N_c)
+    /// b_1 = theta phi_1 - 3 theta^2 phi_2 + 4 theta^3 phi_3
+    /// b_2 = 2 theta^2 phi_2 - 4 theta^3 phi_3,  b_4 = -theta^2 phi_2 + 4 theta^3 phi_3
+    /// ```
+    ///
+    /// (`phi_k` of `theta h L`): ETDRK4's weights at `theta = 1`, RK4's
+    /// continuous extension at `L = 0`, and exact for a forcing quadratic in
+    /// time, as the step is (third order, what the gyro's parabola needs).
+    /// `nab = N_a + N_b`.
+    pub fn dense(
+        &self,
+        theta: f64,
+        [y0, n0, nab, nc]: [&[f64; N]; 4],
+        (b1, b2, b4): (f64, f64, f64),
+        out: &mut [f64; N],
+    ) {
+        let t = theta * self.h;
+        let disc = self.omega2 - 0.25 * self.two_zeta_omega * self.two_zeta_omega;
+        if t <= 0.0 || disc <= 0.0 {
+            return;
+        }
+        let mu = C::new(-0.5 * self.two_zeta_omega * t, disc.sqrt() * t);
+        let m = [[0.0, t], [-t * self.omega2, -t * self.two_zeta_omega]];
+        let [e, p1, p2, p3] = exp_phi123(mu);
+        let (t2, t3) = (theta * theta, theta * theta * theta);
+        let scale = |z: C, k: f64| C::new(z.re * k, z.im * k);
+        let h = self.h;
+        let w1 = p1
+            .mul(C::real(theta))
+            .sub(p2.mul(C::real(3.0 * t2)))
+            .add(p3.mul(C::real(4.0 * t3)));
+        let w2 = p2.mul(C::real(2.0 * t2)).sub(p3.mul(C::real(4.0 * t3)));
+        let w4 = p3.mul(C::real(4.0 * t3)).sub(p2.mul(C::real(t2)));
+        let ops = [
+            (correction(&m, mu, e, 1.0), y0),
+            (correction(&m, mu, scale(w1, h), h * b1), n0),
+            (correction(&m, mu, scale(w2, h), h * b2), nab),
+            (correction(&m, mu, scale(w4, h), h * b4), nc),
+        ];
+        let i = self.axis;
+        for (op, u) in ops {
+            let d0 = u[QM + i] - u[Q + i];
+            let d1 = u[VM + i] - u[V + i];
+            let c0 = op[0][0] * d0 + op[0][1] * d1;
+            let c1 = op[1][0] * d0 + op[1][1] * d1;
+            out[QM + i] += self.w_m * c0;
+            out[Q + i] -= self.w_l * c0;
+            out[VM + i] += self.w_m * c1;
+            out[V + i] -= self.w_l * c1;
+        }
     }
 
     /// Subtracts the linear part `L y` from the derivative `f` (giving the
@@ -388,6 +448,62 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The continuous extension at `theta = 1` is the step itself (the ETDRK4
+    /// weights), and at `theta = 1/2` with zero stages the half-step
+    /// exponential: two identities of its definition.
+    #[test]
+    fn dense_output_ends_on_the_step() {
+        let h = 5e-4;
+        let b = TorsionBlock::new(1, h, [2.0, 20.0], [5.0e7, 200.0], false).unwrap();
+        let mut u = [[0.0; N]; 4];
+        for (k, v) in u.iter_mut().enumerate() {
+            let f = k as f64 + 1.0;
+            v[QM + 1] = 1e-5 * f;
+            v[Q + 1] = -2e-6 * f;
+            v[VM + 1] = 0.3 / f;
+            v[V + 1] = -0.1 * f;
+        }
+        let [y0, n0, nab, nc] = &u;
+        let mut got = [0.0; N];
+        b.dense(
+            1.0,
+            [y0, n0, nab, nc],
+            (1.0 / 6.0, 1.0 / 3.0, 1.0 / 6.0),
+            &mut got,
+        );
+        let mut want = [0.0; N];
+        b.apply(Op::Exp, y0, &mut want);
+        b.apply(Op::W0, n0, &mut want);
+        b.apply(Op::W1, nab, &mut want);
+        b.apply(Op::W2, nc, &mut want);
+        let zero = [0.0; N];
+        let mut half = [0.0; N];
+        b.dense(
+            0.5,
+            [y0, &zero, &zero, &zero],
+            (5.0 / 24.0, 1.0 / 6.0, -1.0 / 24.0),
+            &mut half,
+        );
+        let mut half_want = [0.0; N];
+        b.apply(Op::HalfExp, y0, &mut half_want);
+        for j in [QM + 1, Q + 1, VM + 1, V + 1] {
+            let scale = want[j].abs().max(1e-12);
+            assert!(
+                (got[j] - want[j]).abs() <= 1e-10 * scale,
+                "{j}: {} vs {}",
+                got[j],
+                want[j]
+            );
+            let scale = half_want[j].abs().max(1e-12);
+            assert!(
+                (half[j] - half_want[j]).abs() <= 1e-10 * scale,
+                "{j}: {} vs {}",
+                half[j],
+                half_want[j]
+            );
         }
     }
 
