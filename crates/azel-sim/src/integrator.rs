@@ -1053,9 +1053,8 @@ impl Integrator {
         }
         let twist = |theta: f64| -> ([f64; 2], [f64; 2]) {
             let mut out = [0.0; N];
-            let b = Self::dense_weights(theta);
             for blk in blocks.clone() {
-                blk.dense(theta, [y0, &nu, &nab, &nc], b, &mut out);
+                blk.dense(theta, [y0, &nu, &nab, &nc], &mut out);
             }
             ([out[Q], out[Q + 1]], [out[V], out[V + 1]])
         };

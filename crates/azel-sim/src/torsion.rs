@@ -144,6 +144,34 @@ pub struct TorsionBlock {
     ops: [M2; 6],
     /// The step length, s.
     h: f64,
+    /// The continuous extension's operators at half the step
+    /// ([`TorsionBlock::dense`]), from the half step's functions.
+    mid: [M2; 4],
+}
+
+/// The continuous extension's operators at `theta` (`m = theta h L`, `mu` its
+/// eigenvalue, `f` its `[e, phi_1, phi_2, phi_3]`): `e^{theta h L}` and `h b_1`,
+/// `h b_2`, `h b_4`, each minus its value at `L = 0` ([`TorsionBlock::dense`]).
+fn dense_ops(m: &M2, mu: C, theta: f64, h: f64, [e, p1, p2, p3]: [C; 4]) -> [M2; 4] {
+    let (t2, t3) = (theta * theta, theta * theta * theta);
+    let scale = |z: C| C::new(z.re * h, z.im * h);
+    let w1 = p1
+        .mul(C::real(theta))
+        .sub(p2.mul(C::real(3.0 * t2)))
+        .add(p3.mul(C::real(4.0 * t3)));
+    let w2 = p2.mul(C::real(2.0 * t2)).sub(p3.mul(C::real(4.0 * t3)));
+    let w4 = p3.mul(C::real(4.0 * t3)).sub(p2.mul(C::real(t2)));
+    let (b1, b2, b4) = (
+        theta - 1.5 * t2 + 2.0 / 3.0 * t3,
+        t2 - 2.0 / 3.0 * t3,
+        -0.5 * t2 + 2.0 / 3.0 * t3,
+    );
+    [
+        correction(m, mu, e, 1.0),
+        correction(m, mu, scale(w1), h * b1),
+        correction(m, mu, scale(w2), h * b2),
+        correction(m, mu, scale(w4), h * b4),
+    ]
 }
 
 /// Which operator of the step ([`TorsionBlock::apply`]).
@@ -194,7 +222,8 @@ impl TorsionBlock {
         let m_full = m(h);
         let mu_half = C::new(0.5 * h * re, 0.5 * h * im);
         let mu = C::new(h * re, h * im);
-        let [eh, p1h, _, _] = exp_phi123(mu_half);
+        let half = exp_phi123(mu_half);
+        let [eh, p1h, _, _] = half;
         let [e, p1, p2, p3] = exp_phi123(mu);
         let w0 = p1.sub(p2.mul(C::real(3.0))).add(p3.mul(C::real(4.0)));
         let w1 = p2.sub(p3.mul(C::real(2.0)));
@@ -216,6 +245,7 @@ impl TorsionBlock {
             two_zeta_omega,
             ops,
             h,
+            mid: dense_ops(&m_half, mu_half, 0.5, h, half),
         })
     }
 
@@ -248,39 +278,22 @@ impl TorsionBlock {
     /// (`phi_k` of `theta h L`): ETDRK4's weights at `theta = 1`, RK4's
     /// continuous extension at `L = 0`, and exact for a forcing quadratic in
     /// time, as the step is (third order, what the gyro's parabola needs).
-    /// `nab = N_a + N_b`.
-    pub fn dense(
-        &self,
-        theta: f64,
-        [y0, n0, nab, nc]: [&[f64; N]; 4],
-        (b1, b2, b4): (f64, f64, f64),
-        out: &mut [f64; N],
-    ) {
+    /// `nab = N_a + N_b`. At `theta = 1/2` the operators come with the block.
+    pub fn dense(&self, theta: f64, [y0, n0, nab, nc]: [&[f64; N]; 4], out: &mut [f64; N]) {
         let t = theta * self.h;
         let disc = self.omega2 - 0.25 * self.two_zeta_omega * self.two_zeta_omega;
         if t <= 0.0 || disc <= 0.0 {
             return;
         }
-        let mu = C::new(-0.5 * self.two_zeta_omega * t, disc.sqrt() * t);
-        let m = [[0.0, t], [-t * self.omega2, -t * self.two_zeta_omega]];
-        let [e, p1, p2, p3] = exp_phi123(mu);
-        let (t2, t3) = (theta * theta, theta * theta * theta);
-        let scale = |z: C, k: f64| C::new(z.re * k, z.im * k);
-        let h = self.h;
-        let w1 = p1
-            .mul(C::real(theta))
-            .sub(p2.mul(C::real(3.0 * t2)))
-            .add(p3.mul(C::real(4.0 * t3)));
-        let w2 = p2.mul(C::real(2.0 * t2)).sub(p3.mul(C::real(4.0 * t3)));
-        let w4 = p3.mul(C::real(4.0 * t3)).sub(p2.mul(C::real(t2)));
-        let ops = [
-            (correction(&m, mu, e, 1.0), y0),
-            (correction(&m, mu, scale(w1, h), h * b1), n0),
-            (correction(&m, mu, scale(w2, h), h * b2), nab),
-            (correction(&m, mu, scale(w4, h), h * b4), nc),
-        ];
+        let ops = if theta == 0.5 {
+            self.mid
+        } else {
+            let mu = C::new(-0.5 * self.two_zeta_omega * t, disc.sqrt() * t);
+            let m = [[0.0, t], [-t * self.omega2, -t * self.two_zeta_omega]];
+            dense_ops(&m, mu, theta, self.h, exp_phi123(mu))
+        };
         let i = self.axis;
-        for (op, u) in ops {
+        for (op, u) in ops.iter().zip([y0, n0, nab, nc]) {
             let d0 = u[QM + i] - u[Q + i];
             let d1 = u[VM + i] - u[V + i];
             let c0 = op[0][0] * d0 + op[0][1] * d1;
@@ -468,12 +481,7 @@ mod tests {
         }
         let [y0, n0, nab, nc] = &u;
         let mut got = [0.0; N];
-        b.dense(
-            1.0,
-            [y0, n0, nab, nc],
-            (1.0 / 6.0, 1.0 / 3.0, 1.0 / 6.0),
-            &mut got,
-        );
+        b.dense(1.0, [y0, n0, nab, nc], &mut got);
         let mut want = [0.0; N];
         b.apply(Op::Exp, y0, &mut want);
         b.apply(Op::W0, n0, &mut want);
@@ -481,12 +489,7 @@ mod tests {
         b.apply(Op::W2, nc, &mut want);
         let zero = [0.0; N];
         let mut half = [0.0; N];
-        b.dense(
-            0.5,
-            [y0, &zero, &zero, &zero],
-            (5.0 / 24.0, 1.0 / 6.0, -1.0 / 24.0),
-            &mut half,
-        );
+        b.dense(0.5, [y0, &zero, &zero, &zero], &mut half);
         let mut half_want = [0.0; N];
         b.apply(Op::HalfExp, y0, &mut half_want);
         for j in [QM + 1, Q + 1, VM + 1, V + 1] {
