@@ -20,13 +20,16 @@
 //!
 //! Measured 2026-12-15, session 7: PSD 1.32 x (7,256 friction events against
 //! 1,328; 1.39 x before its six signals were read in one look-up), CSV 1.18 x
-//! (1,386 events), the stiff shaft 18.2 x (227,262 events, 2.31 M steps at
+//! (1,386 events), the stiff shaft 20.0 x (227,332 events, 2.31 M steps at
 //! 12 steps per sample; 31.7 x at 21 before the default step's bound was
 //! recalibrated and event searches shared their first stage), the 123 Hz
-//! shaft 3.22 x (1,676 events, 0.48 M steps: two per sample, and the cut at
-//! the command change because friction acts on the motor). The CSV source is
-//! within the 25 %; for the others the event count and the step, not
-//! the sources themselves, dominate.
+//! shaft 3.50 x (1,672 events, 0.48 M steps: two per sample, and the cut at
+//! the command change because friction acts on the motor). The load's gyro
+//! on the shaft's continuous extension (third order, where the first-order
+//! hold lost about `(w h)^2 / 8` of the mode) costs about 9 % of a two-mass
+//! run: 18.2 x and 3.22 x on the hold. The CSV source is within the issue's
+//! 25 %; for the others the event count and the step, not the sources
+//! themselves, dominate.
 //!
 //! Run: `cargo bench -p azel-sim --bench environment`.
 
