@@ -253,8 +253,14 @@ impl TorsionBlock {
     /// already holds the scalar part).
     #[inline]
     pub fn apply(&self, op: Op, u: &[f64; N], out: &mut [f64; N]) {
+        self.apply_matrix(&self.ops[op as usize], u, out);
+    }
+
+    /// Adds to `out` the correction `m` (a 2x2 operator on the twist) applied
+    /// to `u`, shared out to the motor and load sides.
+    #[inline]
+    fn apply_matrix(&self, m: &M2, u: &[f64; N], out: &mut [f64; N]) {
         let i = self.axis;
-        let m = &self.ops[op as usize];
         let d0 = u[QM + i] - u[Q + i];
         let d1 = u[VM + i] - u[V + i];
         let c0 = m[0][0] * d0 + m[0][1] * d1;
@@ -292,16 +298,8 @@ impl TorsionBlock {
             let m = [[0.0, t], [-t * self.omega2, -t * self.two_zeta_omega]];
             dense_ops(&m, mu, theta, self.h, exp_phi123(mu))
         };
-        let i = self.axis;
         for (op, u) in ops.iter().zip([y0, n0, nab, nc]) {
-            let d0 = u[QM + i] - u[Q + i];
-            let d1 = u[VM + i] - u[V + i];
-            let c0 = op[0][0] * d0 + op[0][1] * d1;
-            let c1 = op[1][0] * d0 + op[1][1] * d1;
-            out[QM + i] += self.w_m * c0;
-            out[Q + i] -= self.w_l * c0;
-            out[VM + i] += self.w_m * c1;
-            out[V + i] -= self.w_l * c1;
+            self.apply_matrix(op, u, out);
         }
     }
 
