@@ -969,7 +969,7 @@ impl Integrator {
             let ks = [&k1, &k2, &k3, &k4];
             let y1 = lift(&y1, 2);
             let ends = (w_start, &base_end, &y1);
-            let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends, None);
+            let gyro = Self::gyro_input(y0, s, ks, &base_mid, &trig, shift, ends, None);
             self.dense = DenseStep {
                 s,
                 k: [k1, k2, k3, k4],
@@ -1063,7 +1063,7 @@ impl Integrator {
         } else {
             None
         };
-        let gyro = Self::gyro_input(m, y0, s, ks, &base_mid, &trig, shift, ends, twist);
+        let gyro = Self::gyro_input(y0, s, ks, &base_mid, &trig, shift, ends, twist);
         if blocks.clone().next().is_none() {
             self.dense = DenseStep {
                 s,
@@ -1088,7 +1088,6 @@ impl Integrator {
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn gyro_input(
-        _m: &PlantModel,
         y0: &[f64; N],
         s: f64,
         k: [&[f64; N]; 4],
