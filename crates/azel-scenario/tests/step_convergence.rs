@@ -245,11 +245,11 @@ fn stiff_two_mass(friction: &str) -> Scenario {
 /// that: over the default step and two halvings its values spread by at most
 /// twice their spread over five starts 1e-12 rad apart, or 2 %; one step per
 /// half sample (the default before the motor's frequency set it) is off by
-/// more (measured with the load's gyro on the shaft's continuous extension:
-/// step spread 0.30 % against 0.37 % over starts and 3.3 % at half the sample
-/// under LuGre; 5.1 % against 4.3 %, and 10 %, under the static law; with the
-/// gyro on the first-order hold, as before, half the sample was 90 % and
-/// 123 % off).
+/// more (measured with the load's gyro on the shaft's continuous extension,
+/// at the default of six steps per sample under LuGre: step spread 0.71 %
+/// against 0.89 % over starts and 3.2 % at half the sample; at eight under
+/// the static law: 4.3 % against 4.5 %, and 10 %; with the gyro on the
+/// first-order hold, as before, half the sample was 90 % and 123 % off).
 #[test]
 fn a_two_mass_axis_with_friction_on_its_motor_is_resolved_at_the_default_step() {
     for friction in ["lugre", "static"] {

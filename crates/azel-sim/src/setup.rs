@@ -247,26 +247,29 @@ fn default_computation_delay_s() -> f64 {
 /// know: a stiff shaft (835 Hz, `J_motor = 2 kg m^2`, `w_m` = 5,050 rad/s)
 /// under the paper's gains, a loop the analysis finds unstable, whose motor
 /// chatters against the shaft in a friction-bounded limit cycle (228,000
-/// reversals in 160 s). Such a run is chaotic (1e-12 rad starts move its
-/// pointing by 0.4-0.9 %). With the load's gyro on the first-order hold, at
-/// `w_m h = 0.42` two halvings of the step moved the pointing by 1.9 %, at
-/// 0.63 by 38 % (`azel-scenario/tests/step_convergence.rs`). With the gyro on
-/// the shaft's continuous extension (now) the default's halvings move it by
-/// 0.3 %, and the step could grow: 1.2 % off the resolved value at
-/// `w_m h = 1.26`, 5.7 % at 2.5 (not yet taken). A stable loop is far less
-/// demanding: with the built-in 123 Hz `elevation-mode` shaft (`J_motor = 4
-/// kg m^2`, `w_m` = 866 rad/s) and LuGre on the motor, the pointing at
-/// `w_m h = 0.43` is 2e-5 from its step-converged value.
-pub const TWO_MASS_LUGRE_MAX_W_STEP: f64 = 0.45;
+/// reversals in 160 s). Such a run is chaotic: 1e-12 rad starts move its
+/// pointing by 0.4-0.9 %, so it is resolved when the step moves it by no
+/// more (`azel-scenario/tests/step_convergence.rs`). With the load's gyro on
+/// the first-order hold this took `w_m h = 0.42` (at 0.63 two halvings moved
+/// the pointing by 38 %). With the gyro on the shaft's continuous extension
+/// (third order) the pointing is 0.3 % off the resolved value at 0.63, 1.2 %
+/// at 1.26 and 5.7 % at 2.5; at this bound (six steps per 1 ms sample,
+/// `w_m h = 0.84`) two halvings move it by 0.71 % against 0.89 % over five
+/// 1e-12 rad starts. A stable loop is far less demanding: with the built-in
+/// 123 Hz `elevation-mode` shaft (`J_motor = 4 kg m^2`, `w_m` = 866 rad/s)
+/// and LuGre on the motor, the pointing at `w_m h = 0.43` (two steps per
+/// sample, the two-mass minimum) is 2e-5 from its step-converged value.
+pub const TWO_MASS_LUGRE_MAX_W_STEP: f64 = 1.0;
 
 /// As [`TWO_MASS_LUGRE_MAX_W_STEP`] for the static law (3) on the motor side,
-/// `w_m = sqrt(k / J_motor)`: its stick/slip chatter is the more sensitive. On
-/// the stiff shaft at `w_m h = 0.42`, with the gyro on the hold, two halvings
-/// moved the pointing by 4.8 % against 2.2 % for 1e-12 rad starts (more than
-/// twice); at 0.30 by 4.5 % against 5.8 %. With the gyro on the extension:
-/// 5.1 % against 4.3 % at 0.30; 0.8 % off the resolved value at 0.63, 7 % at
-/// 1.25.
-pub const TWO_MASS_STATIC_MAX_W_STEP: f64 = 0.3;
+/// `w_m = sqrt(k / J_motor)`: its stick/slip chatter is the more sensitive
+/// (1e-12 rad starts move the stiff shaft's pointing by 2-6 %). With the
+/// load's gyro on the hold this took `w_m h = 0.3`. With the gyro on the
+/// shaft's continuous extension the pointing is 0.8 % off the resolved value
+/// at 0.63 and 7 % at 1.25; at this bound (eight steps per 1 ms sample,
+/// `w_m h = 0.63`) two halvings move it by 4.3 % against 4.5 % over five
+/// 1e-12 rad starts.
+pub const TWO_MASS_STATIC_MAX_W_STEP: f64 = 0.65;
 
 impl SimulationSettings {
     /// The sample period, s.
