@@ -895,7 +895,6 @@ impl Integrator {
         // change of lambda during a breakaway).
         // The stages take sin/cos of the angles by angle addition from y0's.
         let trig = self.trig;
-        let shift = shift.copied();
         // The true state at stage time k (0: start, 1: mid, 2: end) from the
         // shifted one, and the shifted derivative from the true one.
         let two_mass = self.has_resonance;
@@ -1093,7 +1092,7 @@ impl Integrator {
         k: [&[f64; N]; 4],
         base_mid: &BaseState,
         trig: &AngleTrig,
-        shift: Option<DriveShift>,
+        shift: Option<&DriveShift>,
         (w_start, base_end, y1): ([f64; 2], &BaseState, &[f64; N]),
         twist: TwistExtension,
     ) -> GyroInput {
@@ -1262,7 +1261,8 @@ impl Integrator {
         let mut best: Option<(usize, Event, f64, Trial)> = None;
         // The crossing step's extension: each axis's search starts from it (the
         // first axis's trial steps replace `self.dense`).
-        let dense = self.dense;
+        // Copied only when a second search may need it back.
+        let mut dense: Option<DenseStep> = None;
         for axis in 0..2 {
             let friction = self.event_value(axis, y1, self.t + s);
             let stop = self.stop_event_value(axis, y1).map(|g| (Event::Stop, g));
@@ -1270,7 +1270,10 @@ impl Integrator {
                 if g1 >= 0.0 {
                     continue;
                 }
-                self.dense = dense;
+                match &dense {
+                    None => dense = Some(self.dense),
+                    Some(d) => self.dense = *d,
+                }
                 let (s_hit, y_hit) = self.locate(axis, kind, s, g1, (*y1, mid));
                 if best.as_ref().is_none_or(|b| s_hit < b.2) {
                     best = Some((axis, kind, s_hit, y_hit));
