@@ -42,7 +42,7 @@ impl RigidBody {
         let [psi_dot, theta_dot] = rates_rad_s;
         RigidBody {
             inertia_kg_m2: [
-                inertia.izz1_kg_m2 + inertia.ixx2_kg_m2 * s * s + inertia.izz2_kg_m2 * c * c,
+                inertia.azimuth_kg_m2_sin_cos((s, c)),
                 inertia.iyy2_kg_m2,
             ],
             bias_nm: [

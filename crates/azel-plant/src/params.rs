@@ -48,7 +48,13 @@ pub struct Inertia {
 impl Inertia {
     /// The azimuth inertia of eq. (2), `I_zz1 + I_xx2 sin^2(theta) + I_zz2 cos^2(theta)`, kg m^2.
     pub fn azimuth_kg_m2(&self, theta_rad: f64) -> f64 {
-        let (s, c) = theta_rad.sin_cos();
+        self.azimuth_kg_m2_sin_cos(theta_rad.sin_cos())
+    }
+
+    /// [`Inertia::azimuth_kg_m2`] from the elevation's `(sin, cos)`, kg m^2:
+    /// `I_zz1 + I_xx2 sin^2 theta + I_zz2 cos^2 theta` (eq. 2).
+    #[inline]
+    pub fn azimuth_kg_m2_sin_cos(&self, (s, c): (f64, f64)) -> f64 {
         self.izz1_kg_m2 + self.ixx2_kg_m2 * s * s + self.izz2_kg_m2 * c * c
     }
 

@@ -699,6 +699,14 @@ impl Integrator {
         self.advance_to(t_end)
     }
 
+    /// The azimuth inertia at the current elevation, kg m^2, from the step's
+    /// reference sine and cosine (no trigonometric call).
+    #[inline]
+    fn azimuth_inertia_now(&self) -> f64 {
+        let sc = self.trig.sin_cos(1, self.y[Q + 1]);
+        self.model.params.inertia.azimuth_kg_m2_sin_cos(sc)
+    }
+
     /// Whether a command change inside a step is taken by the drive's exact
     /// response (shifted variables) rather than by cutting the step: always on
     /// rigid axes, and on two-mass axes without friction.
@@ -741,7 +749,7 @@ impl Integrator {
     /// the current state (load inertia frozen at the step's start).
     fn torsion_blocks(&self, s: f64) -> [Option<TorsionBlock>; 2] {
         let m = &self.model;
-        let load = m.params.inertia.azimuth_kg_m2(self.y[Q + 1]);
+        let load = self.azimuth_inertia_now();
         let loads = [load, m.params.inertia.iyy2_kg_m2];
         [0, 1].map(|i| {
             let r = m.resonance(i)?;
@@ -775,7 +783,7 @@ impl Integrator {
     /// change inside a step).
     fn drive_shift(&self, s: f64, a: f64, new: [f64; 2]) -> DriveShift {
         let inertia = &self.model.params.inertia;
-        let j = [inertia.azimuth_kg_m2(self.y[Q + 1]), inertia.iyy2_kg_m2];
+        let j = [self.azimuth_inertia_now(), inertia.iyy2_kg_m2];
         let a = a.clamp(0.0, s);
         let mut d = DriveShift {
             a_s: a,
@@ -1300,7 +1308,7 @@ impl Integrator {
             .filter(|&(tc, _)| tc < self.t + s)
             .map(|(tc, new)| {
                 let inertia = &self.model.params.inertia;
-                let j = [inertia.azimuth_kg_m2(self.y[Q + 1]), inertia.iyy2_kg_m2][axis];
+                let j = [self.azimuth_inertia_now(), inertia.iyy2_kg_m2][axis];
                 (self.switching_profile(axis, tc - self.t, new[axis]), j)
             });
         let v = |th: f64| {
@@ -1381,7 +1389,7 @@ impl Integrator {
         let shift = match self.pending {
             Some((tc, new)) if tc < t1 && !self.has_resonance => {
                 let inertia = &self.model.params.inertia;
-                let j = [inertia.azimuth_kg_m2(self.y[Q + 1]), inertia.iyy2_kg_m2][axis];
+                let j = [self.azimuth_inertia_now(), inertia.iyy2_kg_m2][axis];
                 Some((self.switching_profile(axis, tc - self.t, new[axis]), j))
             }
             _ => None,

@@ -430,6 +430,19 @@ struct Discrete {
 }
 
 impl Discrete {
+    /// The Gauss-Markov transition and drive over `steps` output periods. Out
+    /// of line: inlined, the compiler evaluated its `exp` at every sample,
+    /// for the one-period case too.
+    #[cold]
+    #[inline(never)]
+    fn gauss_markov_over(&self, steps: u64) -> (f64, f64) {
+        let span = steps as f64 * self.h / self.correlation_time_s;
+        (
+            (-span).exp(),
+            self.gm_sigma * (-(-2.0 * span).exp_m1()).sqrt(),
+        )
+    }
+
     /// Advances one axis's processes by `steps` output periods and draws its white
     /// term (exact for any number of steps).
     #[inline]
@@ -444,11 +457,7 @@ impl Discrete {
             let (phi, drive) = if steps == 1 {
                 (self.gm_phi, self.gm_drive)
             } else {
-                let span = steps as f64 * self.h / self.correlation_time_s;
-                (
-                    (-span).exp(),
-                    self.gm_sigma * (-(-2.0 * span).exp_m1()).sqrt(),
-                )
+                self.gauss_markov_over(steps)
             };
             a.noise.bias_instability_rad_s =
                 phi * a.noise.bias_instability_rad_s + drive * a.gauss_markov.normal();
