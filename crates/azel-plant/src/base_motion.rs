@@ -183,6 +183,21 @@ impl From<BaseMotion> for BaseTrajectory {
     }
 }
 
+/// `sin` and `cos` of a small increment `d` (`|d| <= 0.01`) from their series
+/// to `d^7` and `d^8` (the next terms are below 1e-23), in Horner form with
+/// the reciprocal factorials' ratios as constants: multiplications only, no
+/// division in the dependency chain. For angle addition from a known
+/// reference, `sin(a + d) = sin a cos d + cos a sin d`.
+#[inline]
+pub fn small_sin_cos(d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    let cd = 1.0
+        - d2 * 0.5
+            * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    (sd, cd)
+}
+
 impl BaseTrajectory {
     /// The base's state at time `t` from `anchor`, this trajectory's state at a
     /// nearby time `t_a` (from [`BaseTrajectory::at`]; within 1 s, say): equal to
@@ -200,9 +215,7 @@ impl BaseTrajectory {
             if d.abs() <= 0.01 {
                 let s0 = anchor.angles_rad[0] / p.amplitude_rad;
                 let c0 = anchor.body_rates_rad_s[0] / (p.amplitude_rad * p.frequency_rad_s);
-                let d2 = d * d;
-                let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-                let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                let (sd, cd) = small_sin_cos(d);
                 let a = p.amplitude_rad * (s0 * cd + c0 * sd);
                 let r = p.amplitude_rad * p.frequency_rad_s * (c0 * cd - s0 * sd);
                 let mut state = body_state([a; 3], [r; 3], Kinematics::AngleRates);

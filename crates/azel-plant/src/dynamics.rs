@@ -41,10 +41,7 @@ impl RigidBody {
         let s2 = 2.0 * s * c;
         let [psi_dot, theta_dot] = rates_rad_s;
         RigidBody {
-            inertia_kg_m2: [
-                inertia.azimuth_kg_m2_sin_cos((s, c)),
-                inertia.iyy2_kg_m2,
-            ],
+            inertia_kg_m2: [inertia.azimuth_kg_m2_sin_cos((s, c)), inertia.iyy2_kg_m2],
             bias_nm: [
                 psi_dot * theta_dot * s2 * d,
                 -0.5 * psi_dot * psi_dot * s2 * d,

@@ -17,6 +17,7 @@
 //! A rigid axis computes exactly what it did before the two-mass model existed
 //! (the same operations in the same order: bit-identical, `tests/resonance.rs`).
 
+use azel_plant::base_motion::small_sin_cos;
 use azel_plant::disturbance::{self, StopContact};
 use azel_plant::dynamics::RigidBody;
 use azel_plant::friction::{lugre, stribeck};
@@ -54,15 +55,6 @@ pub struct AngleTrig {
     /// Per axis, `[ripple, cogging]`: cycles per revolution `n` and
     /// `(sin, cos)(n q_0)` (`n = 0`: the term is off).
     harmonics: [[(f64, (f64, f64)); 2]; 2],
-}
-
-/// `sin` and `cos` of a small increment `d` (`|d| <= 0.01`) from their series.
-#[inline]
-fn small_sin_cos(d: f64) -> (f64, f64) {
-    let d2 = d * d;
-    let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-    let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
-    (sd, cd)
 }
 
 /// `sin` of an increment `d` with `|d| <= 0.1` from its series to `d^13`
