@@ -226,10 +226,57 @@ pub struct Integrator {
     gyro_partial_next: usize,
     /// The stages of the last rigid trial step, for its continuous extension.
     dense: DenseStep,
+    /// Each axis's torsional blocks of recent steps (two-mass axes).
+    torsion_cache: [TorsionCache; 2],
     /// The right-hand side at the current state with the drive torque it was
     /// evaluated at: every trial step from one state (an event's search takes
     /// several) shares its first stage. Cleared when the state or a mode changes.
     start_derivative: Option<([f64; 2], [f64; N])>,
+}
+
+/// An axis's torsional blocks of its recent steps, by step length, load
+/// inertia and stuck motor: they repeat from sample to sample (a step cut at
+/// the command change takes three lengths, the elevation's load inertia is
+/// constant), and building one costs its matrix exponential and `phi`
+/// functions. A hit returns the block as built, so the cache changes no
+/// result.
+#[derive(Debug, Clone, Copy, Default)]
+struct TorsionCache {
+    entries: [Option<TorsionEntry>; 4],
+    /// The entry the next new key replaces (round robin).
+    next: usize,
+}
+
+/// A cached block with its key (step length, load inertia, motor stuck);
+/// `None` for a pair the block refuses (not oscillatory).
+type TorsionEntry = ((f64, f64, bool), Option<TorsionBlock>);
+
+impl TorsionCache {
+    /// The index of the entry for `key`, built by `make` when missing.
+    #[inline]
+    fn find_or_insert(
+        &mut self,
+        key: (f64, f64, bool),
+        make: impl FnOnce() -> Option<TorsionBlock>,
+    ) -> usize {
+        if let Some(k) = self
+            .entries
+            .iter()
+            .position(|e| e.as_ref().is_some_and(|(k, _)| *k == key))
+        {
+            return k;
+        }
+        let k = self.next;
+        self.entries[k] = Some((key, make()));
+        self.next = (k + 1) % self.entries.len();
+        k
+    }
+
+    /// The block of entry `k`.
+    #[inline]
+    fn block(&self, k: usize) -> Option<&TorsionBlock> {
+        self.entries[k].as_ref().and_then(|(_, b)| b.as_ref())
+    }
 }
 
 /// What a trial step on rigid axes leaves for its continuous extension: the
@@ -442,6 +489,7 @@ impl Integrator {
                 k: [[0.0; N]; 4],
             },
             start_derivative: None,
+            torsion_cache: [TorsionCache::default(); 2],
         }
     }
 
@@ -745,22 +793,32 @@ impl Integrator {
         })
     }
 
-    /// The torsional blocks of the two-mass axes over a step of length `s` from
-    /// the current state (load inertia frozen at the step's start).
-    fn torsion_blocks(&self, s: f64) -> [Option<TorsionBlock>; 2] {
-        let m = &self.model;
-        let load = self.azimuth_inertia_now();
-        let loads = [load, m.params.inertia.iyy2_kg_m2];
-        [0, 1].map(|i| {
-            let r = m.resonance(i)?;
-            TorsionBlock::new(
-                i,
-                s,
-                [r.motor_inertia_kg_m2, loads[i]],
-                [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
-                self.modes[i] == AxisMode::Stuck,
-            )
-        })
+    /// Makes sure [`Integrator::torsion_cache`] holds the torsional block of
+    /// each two-mass axis over a step of length `s` from the current state
+    /// (load inertia frozen at the step's start; the locked-load block while
+    /// static friction holds the motor side), and returns where.
+    fn prepare_torsion_blocks(&mut self, s: f64) -> [Option<usize>; 2] {
+        let loads = [
+            self.azimuth_inertia_now(),
+            self.model.params.inertia.iyy2_kg_m2,
+        ];
+        let mut at = [None; 2];
+        for (i, slot) in at.iter_mut().enumerate() {
+            let Some(r) = self.model.resonance(i) else {
+                continue;
+            };
+            let key = (s, loads[i], self.modes[i] == AxisMode::Stuck);
+            *slot = Some(self.torsion_cache[i].find_or_insert(key, || {
+                TorsionBlock::new(
+                    i,
+                    s,
+                    [r.motor_inertia_kg_m2, loads[i]],
+                    [r.stiffness_nm_per_rad, r.damping_nm_s_per_rad],
+                    key.2,
+                )
+            }));
+        }
+        at
     }
 
     /// One ETDRK4 step of length `s` from the current state with the modes held:
@@ -885,14 +943,16 @@ impl Integrator {
         let [drive0, drive_mid, drive_end] = stages;
         let f0_raw = self.derivative_at_start(drive0);
         self.stats.derivative_evaluations += 3;
-        let blocks = if self.has_resonance {
-            self.torsion_blocks(s)
+        let cached = if self.has_resonance {
+            self.prepare_torsion_blocks(s)
         } else {
             [None, None]
         };
         let base_mid = self.base_at(self.t + 0.5 * s);
         let base_end = self.base_at(self.t + s);
         self.base_end = (self.t + s, base_end);
+        let blocks: [Option<&TorsionBlock>; 2] =
+            [0, 1].map(|i| cached[i].and_then(|k| self.torsion_cache[i].block(k)));
         // The base's part of the inertial rates at the step's start.
         let w_start = [self.omega[0] - self.y[V], self.omega[1] - self.y[V + 1]];
         let m = &self.model;
@@ -948,7 +1008,7 @@ impl Integrator {
         let mut c = [0.0; N];
         c[Z] = -lam[0];
         c[Z + 1] = -lam[1];
-        let blocks = blocks.iter().flatten();
+        let blocks = blocks.into_iter().flatten();
         // N(y) = f(y) - L y
         let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2], k: usize| {
             let mut f = m.derivative_with(&lift(y, k), modes, drive, base, &trig);
