@@ -102,6 +102,10 @@ pub struct BaseLog {
     data: [Option<Vec<f64>>; 9],
     /// Trapezoid integrals of the rates at the samples (rates only, no angles).
     integrals: [Option<Vec<f64>>; 3],
+    /// The Hermite slopes at the samples of the columns of `data` read by
+    /// Hermite interpolation ([`node_slope`]), computed once: a replay reads
+    /// the log at every stage.
+    slopes: [Option<Vec<f64>>; 9],
     rate_interpolation: RateInterpolation,
     kinematics: Kinematics,
 }
@@ -323,13 +327,51 @@ impl BaseLog {
             }
             Some(acc)
         });
+        // The columns read by Hermite interpolation: the angles, and the rates
+        // when cubic (the accelerations are linear).
+        let cubic_rates = opts.rate_interpolation == RateInterpolation::Cubic;
+        let slopes = std::array::from_fn(|i| {
+            let hermite_read = (3..6).contains(&i) || (i < 3 && cubic_rates);
+            let v = data[i].as_ref().filter(|_| hermite_read)?;
+            Some((0..v.len()).map(|k| node_slope(&t, v, k)).collect())
+        });
         Ok(BaseLog {
             t,
             data,
             integrals,
+            slopes,
             rate_interpolation: opts.rate_interpolation,
             kinematics: opts.kinematics,
         })
+    }
+
+    /// The first sample index whose time is after `tl` (`partition_point` of
+    /// `t <= tl`), searched from where a uniform log would have it: a few
+    /// comparisons for a log of near-constant rate, the binary search when the
+    /// guess is more than a few samples off.
+    #[inline]
+    fn first_after(&self, tl: f64) -> usize {
+        let t = &self.t;
+        let n = t.len();
+        let span = t[n - 1] - t[0];
+        let guess = ((tl - t[0]) / span * (n - 1) as f64) as usize;
+        let mut p = guess.min(n);
+        for _ in 0..8 {
+            if p > 0 && t[p - 1] > tl {
+                p -= 1;
+            } else if p < n && t[p] <= tl {
+                p += 1;
+            } else {
+                return p;
+            }
+        }
+        t.partition_point(|x| *x <= tl)
+    }
+
+    /// The slopes of column `i` (empty for an absent column, which is never read).
+    #[inline]
+    fn slopes_of(&self, i: usize) -> &[f64] {
+        self.slopes[i].as_deref().unwrap_or(&[])
     }
 
     /// Whether the log holds any data (an unloaded log is empty).
@@ -363,7 +405,7 @@ impl BaseLog {
         }
         let n = self.t.len();
         let tl = (self.t[0] + t_s).clamp(self.t[0], self.t[n - 1]);
-        let k = self.t.partition_point(|x| *x <= tl).clamp(1, n - 1) - 1;
+        let k = self.first_after(tl).clamp(1, n - 1) - 1;
         let h = self.t[k + 1] - self.t[k];
         let u = (tl - self.t[k]) / h;
         let has_rates = self.data[0..3].iter().any(Option::is_some);
@@ -380,7 +422,7 @@ impl BaseLog {
                 if let Some(v) = &self.data[i] {
                     rates[i] = match self.rate_interpolation {
                         RateInterpolation::Linear => v[k] + u * (v[k + 1] - v[k]),
-                        RateInterpolation::Cubic => hermite(&self.t, v, k, u).0,
+                        RateInterpolation::Cubic => hermite(&self.t, v, self.slopes_of(i), k, u).0,
                     };
                     if let Some(c) = &self.integrals[i] {
                         // Exact integral of the linear interpolant within the interval.
@@ -388,7 +430,7 @@ impl BaseLog {
                     }
                 }
                 if let Some(v) = &self.data[3 + i] {
-                    angles[i] = hermite(&self.t, v, k, u).0;
+                    angles[i] = hermite(&self.t, v, self.slopes_of(3 + i), k, u).0;
                 }
             }
             BaseState {
@@ -401,7 +443,7 @@ impl BaseLog {
             let mut rates = [0.0; 3];
             for i in 0..3 {
                 if let Some(v) = &self.data[3 + i] {
-                    (angles[i], rates[i]) = hermite(&self.t, v, k, u);
+                    (angles[i], rates[i]) = hermite(&self.t, v, self.slopes_of(3 + i), k, u);
                 }
             }
             body_state(angles, rates, self.kinematics)
@@ -413,22 +455,25 @@ impl BaseLog {
     }
 }
 
-/// Cubic Hermite interpolation on interval `k` at fraction `u`, slopes by centred
-/// differences (one-sided at the ends): value and time derivative.
-#[inline]
-fn hermite(t: &[f64], v: &[f64], k: usize, u: f64) -> (f64, f64) {
+/// The Hermite slope of column `v` at sample `i`: the centred difference
+/// (one-sided at the ends).
+fn node_slope(t: &[f64], v: &[f64], i: usize) -> f64 {
     let n = t.len();
-    let slope = |i: usize| -> f64 {
-        if i == 0 {
-            (v[1] - v[0]) / (t[1] - t[0])
-        } else if i == n - 1 {
-            (v[n - 1] - v[n - 2]) / (t[n - 1] - t[n - 2])
-        } else {
-            (v[i + 1] - v[i - 1]) / (t[i + 1] - t[i - 1])
-        }
-    };
+    if i == 0 {
+        (v[1] - v[0]) / (t[1] - t[0])
+    } else if i == n - 1 {
+        (v[n - 1] - v[n - 2]) / (t[n - 1] - t[n - 2])
+    } else {
+        (v[i + 1] - v[i - 1]) / (t[i + 1] - t[i - 1])
+    }
+}
+
+/// Cubic Hermite interpolation on interval `k` at fraction `u` with the
+/// samples' slopes `slope` ([`node_slope`]): value and time derivative.
+#[inline]
+fn hermite(t: &[f64], v: &[f64], slope: &[f64], k: usize, u: f64) -> (f64, f64) {
     let h = t[k + 1] - t[k];
-    let (m0, m1) = (slope(k) * h, slope(k + 1) * h);
+    let (m0, m1) = (slope[k] * h, slope[k + 1] * h);
     let (p0, p1) = (v[k], v[k + 1]);
     let (u2, u3) = (u * u, u * u * u);
     let value = (2.0 * u3 - 3.0 * u2 + 1.0) * p0
@@ -460,6 +505,36 @@ mod tests {
 
     fn parse(text: &str) -> Result<BaseLog, CsvError> {
         BaseLog::parse(text, &ReadOptions::default())
+    }
+
+    /// The interval search from the uniform guess finds what the binary
+    /// search finds, on a log whose rate changes tenfold (so the guess is far
+    /// off in places) and at every sample time, between samples and outside.
+    #[test]
+    fn the_interval_search_equals_the_binary_search() {
+        let mut text = String::from("t_s,roll_rate_rad_s\n");
+        let mut t = 0.0;
+        for k in 0..400 {
+            text.push_str(&format!("{t},{}\n", (0.1 * k as f64).sin()));
+            t += if k < 200 { 0.01 } else { 0.001 };
+        }
+        let opts = ReadOptions {
+            max_gap_s: Some(1.0),
+            ..ReadOptions::default()
+        };
+        let log = BaseLog::parse(&text, &opts).expect("parses");
+        let probes = log
+            .t
+            .iter()
+            .flat_map(|&x| [x, x + 1e-4, x - 1e-4])
+            .chain([-1.0, 1e9]);
+        for tl in probes {
+            assert_eq!(
+                log.first_after(tl),
+                log.t.partition_point(|x| *x <= tl),
+                "at {tl}"
+            );
+        }
     }
 
     /// The log's specific force, interpolated, reaches the imbalance torque: a
