@@ -1820,3 +1820,49 @@ fn add(y: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cache builds a block once per key and returns that block on every
+    /// hit, equal to one built afresh; a fifth key replaces the oldest.
+    #[test]
+    fn the_torsion_cache_builds_once_per_key_and_evicts_the_oldest() {
+        let build = |h: f64| TorsionBlock::new(1, h, [4.0, 20.0], [2.0e6, 103.0], false);
+        let mut cache = TorsionCache::default();
+        let built = std::cell::Cell::new(0);
+        let get = |cache: &mut TorsionCache, h: f64| {
+            cache.find_or_insert((h, 20.0, false), || {
+                built.set(built.get() + 1);
+                build(h)
+            })
+        };
+        let steps = [1e-4, 4e-4, 5e-4];
+        let first: Vec<usize> = steps.iter().map(|&h| get(&mut cache, h)).collect();
+        for _ in 0..10 {
+            for (&h, &k) in steps.iter().zip(&first) {
+                assert_eq!(get(&mut cache, h), k);
+                assert_eq!(cache.block(k), build(h).as_ref());
+            }
+        }
+        assert_eq!(built.get(), 3);
+        // A fourth key fills the last entry, a fifth replaces the oldest (1e-4).
+        get(&mut cache, 2e-4);
+        get(&mut cache, 3e-4);
+        assert_eq!(built.get(), 5);
+        get(&mut cache, 4e-4);
+        assert_eq!(built.get(), 5, "4e-4 is still cached");
+        get(&mut cache, 1e-4);
+        assert_eq!(built.get(), 6, "1e-4 was evicted");
+        // A stuck motor is another block.
+        let k = cache.find_or_insert((5e-4, 20.0, true), || {
+            TorsionBlock::new(1, 5e-4, [4.0, 20.0], [2.0e6, 103.0], true)
+        });
+        assert_ne!(
+            cache.block(k),
+            build(5e-4).as_ref(),
+            "the locked-load block differs"
+        );
+    }
+}
