@@ -951,8 +951,11 @@ impl Integrator {
         let base_mid = self.base_at(self.t + 0.5 * s);
         let base_end = self.base_at(self.t + s);
         self.base_end = (self.t + s, base_end);
-        let blocks: [Option<&TorsionBlock>; 2] =
-            [0, 1].map(|i| cached[i].and_then(|k| self.torsion_cache[i].block(k)));
+        let blocks: [Option<&TorsionBlock>; 2] = if self.has_resonance {
+            [0, 1].map(|i| cached[i].and_then(|k| self.torsion_cache[i].block(k)))
+        } else {
+            [None, None]
+        };
         // The base's part of the inertial rates at the step's start.
         let w_start = [self.omega[0] - self.y[V], self.omega[1] - self.y[V + 1]];
         let m = &self.model;
@@ -1008,7 +1011,7 @@ impl Integrator {
         let mut c = [0.0; N];
         c[Z] = -lam[0];
         c[Z + 1] = -lam[1];
-        let blocks = blocks.into_iter().flatten();
+        let blocks = blocks.iter().flatten().copied();
         // N(y) = f(y) - L y
         let nl = |y: &[f64; N], base: &BaseState, drive: [f64; 2], k: usize| {
             let mut f = m.derivative_with(&lift(y, k), modes, drive, base, &trig);
