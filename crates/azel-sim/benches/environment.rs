@@ -19,18 +19,18 @@
 //! that of the friction events the motion causes.
 //!
 //! Measured 2026-12-15, session 8 (built for the machine's CPU,
-//! `.cargo/config.toml`; the ideal run 0.092-0.096 s of CPU): PSD 1.33-1.39 x
-//! (7,256 friction events against 1,328: the random motion's reversals), CSV
-//! 1.08-1.13 x (1.26 x before the log's Hermite slopes were computed once at
-//! load),
-//! the stiff shaft 12.2 x (224,250 events, 1.34 M steps at six steps per
-//! sample; 20.0 x at twelve before the default step's bounds were recalibrated
-//! for the load gyro's continuous extension, 31.7 x at 21 before that), the
-//! 123 Hz shaft 2.50-2.61 x (1,662 events, 0.48 M steps: two per sample, and the
-//! cut at the command change because friction acts on the motor; 3.6-3.8 x
-//! before each axis's torsional blocks were cached, which removed a quarter
-//! of its instructions). The CSV source is within the 25 %; for the
-//! others the event count and the step, not the sources themselves, dominate.
+//! `.cargo/config.toml`; the ideal run 0.092-0.096 s of CPU, two runs): PSD
+//! 1.33-1.39 x (7,256 friction events against 1,328: the random motion's
+//! reversals); CSV 1.08-1.13 x (1.26 x before the log's Hermite slopes were
+//! computed once at load); the stiff shaft 12.2-12.6 x (224,250 events, 1.34 M
+//! steps at six steps per sample; 20.0 x at twelve before the default step's
+//! bounds were recalibrated for the load gyro's continuous extension, 31.7 x
+//! at 21 before that); the 123 Hz shaft 2.50-2.61 x (1,662 events, 0.48 M
+//! steps: two per sample, and the cut at the command change because friction
+//! acts on the motor; 3.6-3.8 x before each axis's torsional blocks were
+//! cached, which removed a fifth of its instructions). The CSV source is within
+//! the 25 %; for the others the event count and the step, not the
+//! sources themselves, dominate.
 //!
 //! Run: `cargo bench -p azel-sim --bench environment`.
 
