@@ -490,21 +490,11 @@ mod tests {
         b.dense(0.5, [y0, &zero, &zero, &zero], &mut half);
         let mut half_want = [0.0; N];
         b.apply(Op::HalfExp, y0, &mut half_want);
+        // Relative to 1e-10, and absolute to 1e-22 for components near zero.
         for j in [QM + 1, Q + 1, VM + 1, V + 1] {
-            let scale = want[j].abs().max(1e-12);
-            assert!(
-                (got[j] - want[j]).abs() <= 1e-10 * scale,
-                "{j}: {} vs {}",
-                got[j],
-                want[j]
-            );
-            let scale = half_want[j].abs().max(1e-12);
-            assert!(
-                (half[j] - half_want[j]).abs() <= 1e-10 * scale,
-                "{j}: {} vs {}",
-                half[j],
-                half_want[j]
-            );
+            azel_testing::assert_close(&format!("step, {j}"), got[j], want[j], 1e-22, 1e-10);
+            let what = format!("half step, {j}");
+            azel_testing::assert_close(&what, half[j], half_want[j], 1e-22, 1e-10);
         }
     }
 
